@@ -1,0 +1,31 @@
+# rtgel: elastic amplification of the Rayleigh-Taylor instability in solidifying melts.
+# `snakemake figures` (the default target) renders every figure from scratch.
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/shapes.smk"
+include: "workflow/rules/fem.smk"
+include: "workflow/rules/fit.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/archive.smk"
+
+
+rule figures:
+    default_target: True
+    input:
+        figure_targets(),
+
+
+rule all:
+    input:
+        rules.figures.input,
