@@ -9,6 +9,7 @@ rule figure_shape_family:
     output:
         pdf=f"{RESULTS}/figures/shape_family.pdf",
         png=f"{RESULTS}/figures/shape_family.png",
+        data=f"{RESULTS}/figures/shape_family.csv",
     log:
         f"{RESULTS}/logs/figure_shape_family.log",
     params:

@@ -1,0 +1,66 @@
+"""Shared fixtures: running the workflow on a tiny configuration in a temporary folder."""
+
+from __future__ import annotations
+
+import copy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEFILE = ROOT / "Snakefile"
+
+
+def load_config() -> dict:
+    """The shipped config.yaml."""
+    with open(ROOT / "config.yaml") as f:
+        return yaml.safe_load(f)
+
+
+def tiny_config() -> dict:
+    """The shipped config cut down so that the whole workflow runs in seconds.
+
+    Stages that need more than this shrink their own sections in TINY_OVERRIDES below.
+    """
+    cfg = copy.deepcopy(load_config())
+    cfg["shapes"]["h0_over_lc"] = [0.5, 1.0]
+    cfg["shapes"]["include_stability_limit"] = False
+    cfg["shapes"]["n_profile_points"] = 41
+    cfg["instability"]["n_omega1"] = 5
+    cfg["plotting"]["dpi"] = 60
+    return cfg
+
+
+def run_snakemake(workdir: Path, config: dict, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """Run Snakemake on `config` with `workdir` as working folder; returns the finished process."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    cfg_path = workdir / "config.yaml"
+    with open(cfg_path, "w") as f:
+        yaml.safe_dump(config, f, sort_keys=False)
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "-s",
+        str(SNAKEFILE),
+        "-d",
+        str(workdir),
+        "--configfile",
+        str(cfg_path),
+        "--cores",
+        "2",
+        *args,
+    ]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+    return proc
+
+
+@pytest.fixture
+def tiny():
+    """A fresh copy of the tiny configuration."""
+    return tiny_config()
