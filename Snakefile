@@ -29,3 +29,4 @@ rule figures:
 rule all:
     input:
         rules.figures.input,
+        rules.instability.output,

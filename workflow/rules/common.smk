@@ -34,7 +34,9 @@ def check_config(cfg):
             )
     lo, hi = cfg["instability"]["omega1_rpm_range"]
     if lo >= hi:
-        raise ValueError(f"config: instability.omega1_rpm_range must be increasing, got {[lo, hi]}")
+        raise ValueError(
+            f"config: instability.omega1_rpm_range must be increasing, got {[lo, hi]}"
+        )
 
 
 check_config(config)
