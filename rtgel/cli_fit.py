@@ -1,0 +1,126 @@
+"""`python -m rtgel fit-hairs FILE.csv`: alpha~ and G of one hair pattern by maximum likelihood (Eq. 4).
+
+No workflow needed. The process parameters give l_c and g_eff (or pass them directly); beta and the
+initial mu, sigma default to the paper's values (beta = 0.29, Fig. 4A: mu = 0.034, sigma = 0.36); the
+cut at the stability limit h0 = 2.1528 l_c is on by default.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+from . import model, params, stats
+from .measurements import read_heights
+
+# Paper defaults: VPS-8 on the R = 63.6 mm cylinder at Omega1 = 400 rpm (Materials and Methods, Fig. 4).
+DEFAULTS = {"rho": 1070.0, "gamma": 0.021, "R": 0.0636, "omega1": 400.0}
+
+
+def register(subparsers):
+    p = subparsers.add_parser(
+        "fit-hairs",
+        help="fit alpha~ and G to one pattern of hair heights",
+        description=__doc__,
+        formatter_class=__import__("argparse").ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("file", help="CSV with one column h_over_lc or h_mm (or --column/--unit)")
+    p.add_argument("--column", default=None, help="height column (default: h_over_lc or h_mm)")
+    p.add_argument("--unit", default=None, help="unit of --column: lc, m, mm, um")
+    g = p.add_argument_group("process (SI, rpm)")
+    g.add_argument("--rho", type=float, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
+    g.add_argument("--gamma", type=float, default=DEFAULTS["gamma"], help="surface tension (N/m)")
+    g.add_argument("--R", type=float, default=DEFAULTS["R"], help="cylinder radius (m)")
+    g.add_argument("--omega1", type=float, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
+    g.add_argument("--omega2", type=float, default=None, help="speed of the stretching step (rpm); needed for G")
+    g.add_argument("--lc-mm", type=float, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
+    g.add_argument("--g-eff", type=float, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
+    m = p.add_argument_group("model")
+    m.add_argument("--beta", type=float, default=model.PAPER_BETA, help="beta of Eq. 2")
+    m.add_argument("--mu", type=float, default=stats.PAPER_MU, help="mu of the initial log-normal")
+    m.add_argument("--sigma", type=float, default=stats.PAPER_SIGMA, help="sigma of the initial log-normal")
+    m.add_argument("--cut", type=float, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
+    m.add_argument("--no-cut", action="store_true", help="no cut (the paper's plain Eq. 4)")
+    m.add_argument("--level", type=float, default=0.95, help="confidence level of the intervals")
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.set_defaults(func=run)
+
+
+def _process(args):
+    """(l_c in m or None, g_eff in m/s^2 or None)."""
+    lc = args.lc_mm * 1e-3 if args.lc_mm is not None else float(params.capillary_length(args.gamma, args.rho, args.R, args.omega1))
+    if args.g_eff is not None:
+        g = args.g_eff
+        if not g > 0:
+            raise ValueError(f"--g-eff must be positive, got {g}")
+    elif args.omega2 is not None:
+        g = float(params.acceleration_jump(args.R, args.omega1, args.omega2))
+    else:
+        g = None
+    return lc, g
+
+
+def fit_hairs(args) -> dict:
+    lc, g = _process(args)
+    y = read_heights(args.file, column=args.column, unit=args.unit, lc_m=lc)
+    cut = None if args.no_cut else args.cut
+    fit = stats.fit_alpha_tilde(y, beta=args.beta, mu=args.mu, sigma=args.sigma, cut=cut, level=args.level)
+    out = {
+        "file": args.file,
+        "n": fit.n,
+        "beta": args.beta,
+        "mu": args.mu,
+        "sigma": args.sigma,
+        "cut_h0_over_lc": cut,
+        "level": args.level,
+        "lc_mm": lc * 1e3,
+        "g_eff_m_per_s2": g,
+        "alpha_tilde": fit.alpha_tilde,
+        "alpha_tilde_low": fit.ci_low,
+        "alpha_tilde_high": fit.ci_high,
+        "alpha_tilde_bias_corrected": fit.alpha_tilde_bc,
+        "beta_alpha_tilde": args.beta * fit.alpha_tilde,
+        "ci_low_at_support_edge": fit.ci_low_at_edge,
+        "loglik": fit.loglik,
+        "ks_statistic": fit.ks_statistic,
+        "ks_pvalue": fit.ks_pvalue,
+    }
+    if g is not None:
+        G, G_lo, G_hi = stats.shear_modulus_interval(fit, args.rho, g, lc)
+        out.update(G_Pa=G, G_low_Pa=G_lo, G_high_Pa=G_hi)
+    return out
+
+
+def _table(r) -> str:
+    pct = f"{100 * r['level']:g}%"
+    rows = [
+        ("quantity", "estimate", f"{pct} interval"),
+        ("alpha~", f"{r['alpha_tilde']:.4g}", f"[{r['alpha_tilde_low']:.4g}, {r['alpha_tilde_high']:.4g}]" + (" (low end: support edge)" if r["ci_low_at_support_edge"] else "")),
+    ]
+    if "G_Pa" in r:
+        rows.append(("G (Pa)", f"{r['G_Pa']:.4g}", f"[{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}]"))
+    rows += [
+        ("alpha~ bias-corrected", f"{r['alpha_tilde_bias_corrected']:.4g}", ""),
+        ("beta alpha~", f"{r['beta_alpha_tilde']:.4g}", ""),
+    ]
+    w = [max(len(row[i]) for row in rows) for i in range(3)]
+    lines = [f"{r['file']}: n = {r['n']}, beta = {r['beta']:g}, mu = {r['mu']:g}, sigma = {r['sigma']:g}, "
+             f"cut = {r['cut_h0_over_lc'] if r['cut_h0_over_lc'] is None else format(r['cut_h0_over_lc'], '.5g')}, "
+             f"l_c = {r['lc_mm']:.4g} mm" + ("" if r["g_eff_m_per_s2"] is None else f", g_eff = {r['g_eff_m_per_s2']:.5g} m/s^2")]
+    for i, row in enumerate(rows):
+        lines.append("  ".join(c.ljust(w[j]) for j, c in enumerate(row)).rstrip())
+        if i == 0:
+            lines.append("  ".join("-" * x for x in w))
+    lines.append(f"KS statistic {r['ks_statistic']:.3g} (p = {r['ks_pvalue']:.3g}, optimistic: alpha~ fitted); log-likelihood {r['loglik']:.6g}")
+    if "G_Pa" not in r:
+        lines.append("G needs the acceleration jump: pass --omega2 or --g-eff")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    r = fit_hairs(args)
+    if args.json:
+        print(json.dumps({k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in r.items()}, indent=2))
+    else:
+        print(_table(r))
+    return 0
