@@ -22,6 +22,22 @@ experiments:
     R_m: 0.0636
     omega1_rpm: 400.0
     omega2_rpm: 1000.0
+  # Fig. 4B-D (VPS-8, R = 63.6 mm, Omega1 = 400 rpm). The paper reports alpha~ and the fitted G of these
+  # patterns, not Omega2, so omega2_rpm is left out here: the fit rules derive it from synthetic.patterns
+  # below through alpha~ = rho g_eff l_c / G (params.omega2_for_alpha_tilde): 644.9, 813.6, 1332.5 rpm.
+  # If an omega2_rpm is written here it must agree with that pattern's alpha~ and G.
+  fig4b_vps8:
+    melt: VPS-8
+    R_m: 0.0636
+    omega1_rpm: 400.0
+  fig4c_vps8:
+    melt: VPS-8
+    R_m: 0.0636
+    omega1_rpm: 400.0
+  fig4d_vps8:
+    melt: VPS-8
+    R_m: 0.0636
+    omega1_rpm: 400.0
 
 # Liquid Rayleigh-Taylor instability (Fig. S2 analogue): thin-film growth time and wavelength.
 instability:
@@ -37,8 +53,58 @@ shapes:
   n_profile_points: 201           # points of each resampled profile, apex to foot
   rtol: 1.0e-10                   # ODE tolerance of the shape integration
 
+# Synthetic data sets (no measurement of the paper is public). Generated from the paper's parameters
+# into results/synthetic/synthetic_*.csv, labelled synthetic in their names and metadata.
+synthetic:
+  seed: 20210301                  # fixed seed: the same sets on every run
+  beta: 0.29                      # beta the hairs are stretched with (Eq. 2, the paper's value)
+  cut_at_stability_limit: true    # drops above the stability limit (shapes: h0 ~ 2.15 l_c) drip
+  initial:                        # Fig. 4A: n = 754 VPS-8 drops at Omega1 = 400 rpm
+    n: 754
+    mu: 0.034
+    sigma: 0.36
+  patterns:                       # Fig. 4B-D; keys are experiments above; hairs from Eq. 3
+    fig4b_vps8: {alpha_tilde: 1.93, G_Pa: 41.5, n: 380}
+    fig4c_vps8: {alpha_tilde: 6.36, G_Pa: 24.7, n: 380}
+    fig4d_vps8: {alpha_tilde: 9.21, G_Pa: 54.9, n: 380}
+
+# Maximum-likelihood fits (Eq. 4): beta, the initial log-normal and G per stretched pattern.
+fit:
+  initial: synthetic_initial      # drop set giving mu, sigma to the G fits: synthetic_initial, a measurement
+                                  # of kind drops, or paper (mu = 0.034, sigma = 0.36)
+  cut_at_stability_limit: true    # truncate the log-normal at the stability limit (PHYSICS.md)
+  beta_source: shapes             # beta of the G fits: shapes (centroid, Eq. 2), fem (least squares of
+                                  # Eq. 3 to the FEM curves) or value (beta_value)
+  beta_value: 0.29
+  beta_reference_h0: mode         # the drop a single beta is read at: mode e^(mu - sigma^2) (most probable
+                                  # drop), median e^mu, or lc (h0 = l_c, where alpha = alpha~)
+  use_fem: true                   # read results/fem/lambda_alpha.nc: beta from FEM, FEM-surface fits and AIC
+  fem_alpha_range: [0.0, 6.0]     # alpha range of the FEM beta fit (the paper: Eq. 3 holds up to ~8)
+  fem_extrapolate: none           # beyond the FEM's converged alpha: none (no fit) or eq3 (continue with Eq. 3)
+  ci_level: 0.95
+  alpha_tilde_bounds: [0.001, 60.0]
+
+# Users' own height measurements, one CSV each (see data/README.md). Example entry:
+#   - name: my_hairs              # used in results/fits/G_<name>.nc; must not start with synthetic_
+#     path: data/my_hairs.csv     # relative to the working folder
+#     kind: hairs                 # hairs (stretched pattern: fit G) or drops (initial pattern: fit mu, sigma)
+#     experiment: fig1_vps8       # process parameters (melt, R_m, omega1_rpm, omega2_rpm) from experiments
+#     column: h_mm                # optional: h_over_lc or h_mm are found on their own
+#     unit: mm                    # optional: lc, m, mm, um, when the column name does not say
+measurements: []
+
 # Plot settings (changing them reruns only figures).
 plotting:
   dpi: 200
   column_width_in: 3.42
   colormap: viridis
+
+# Archive and comparison of result sets (`snakemake archive`, `snakemake compare_reference`,
+# `python -m rtgel verify|compare`).
+archive:
+  name: rtgel-results           # results/archive/<name>.tar.gz
+  reference: null               # an archive (.tar.gz) or results folder to compare against, relative to the working folder
+  compare:                      # a value passes if |a - b| <= atol + rtol * max(|a|, |b|)
+    rtol: 1.0e-6
+    atol: 1.0e-10               # in the variable's own units
+    variables: {}               # per-variable overrides, by name or dataset:name, e.g. {lambda: {rtol: 1.0e-3}}

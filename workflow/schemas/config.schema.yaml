@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: rtgel configuration (config.yaml). Units are in the key names.
 type: object
 additionalProperties: false
-required: [melts, cylinders_R_m, experiments, instability, shapes, plotting]
+required: [melts, cylinders_R_m, experiments, instability, shapes, synthetic, fit, measurements, plotting, archive]
 
 $defs:
   positive:
@@ -66,6 +66,74 @@ properties:
       n_profile_points: {type: integer, minimum: 11}
       rtol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4}
 
+  synthetic:
+    type: object
+    additionalProperties: false
+    required: [seed, beta, cut_at_stability_limit, initial, patterns]
+    properties:
+      seed: {type: integer, minimum: 0}
+      beta: {type: number, exclusiveMinimum: 0, maximum: 1}
+      cut_at_stability_limit: {type: boolean}
+      initial:
+        type: object
+        additionalProperties: false
+        required: [n, mu, sigma]
+        properties:
+          n: {type: integer, minimum: 2}
+          mu: {type: number, minimum: -2, maximum: 2}
+          sigma: {type: number, exclusiveMinimum: 0, maximum: 2}
+      patterns:
+        type: object
+        description: stretched patterns, keyed by an experiment name
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [alpha_tilde, G_Pa, n]
+          properties:
+            alpha_tilde: {type: number, exclusiveMinimum: 0, maximum: 50}
+            G_Pa: {$ref: "#/$defs/positive"}
+            n: {type: integer, minimum: 2}
+
+  fit:
+    type: object
+    additionalProperties: false
+    required: [initial, cut_at_stability_limit, beta_source, beta_value, beta_reference_h0, use_fem,
+               fem_alpha_range, fem_extrapolate, ci_level, alpha_tilde_bounds]
+    properties:
+      initial: {type: string, minLength: 1}
+      cut_at_stability_limit: {type: boolean}
+      beta_source: {enum: [shapes, fem, value]}
+      beta_value: {type: number, exclusiveMinimum: 0, maximum: 1}
+      beta_reference_h0: {enum: [mode, median, lc]}
+      use_fem: {type: boolean}
+      fem_alpha_range:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, minimum: 0}
+      fem_extrapolate: {enum: [none, eq3]}
+      ci_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      alpha_tilde_bounds:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {$ref: "#/$defs/positive"}
+
+  measurements:
+    type: array
+    items:
+      type: object
+      additionalProperties: false
+      required: [name, path, kind, experiment]
+      properties:
+        name: {type: string, pattern: "^(?!synthetic_)[A-Za-z0-9][A-Za-z0-9_-]*$"}
+        path: {type: string, minLength: 1}
+        kind: {enum: [hairs, drops]}
+        experiment: {type: string}
+        column: {type: string, minLength: 1}
+        unit: {type: string, description: "lc (h/l_c), m, mm or um"}
+        initial: {type: string, description: drop set for mu, sigma (default fit.initial)}
+
   plotting:
     type: object
     additionalProperties: false
@@ -74,3 +142,26 @@ properties:
       dpi: {type: integer, minimum: 50}
       column_width_in: {$ref: "#/$defs/positive"}
       colormap: {type: string}
+
+  archive:
+    type: object
+    additionalProperties: false
+    required: [name, reference, compare]
+    properties:
+      name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$", description: archive file name without .tar.gz}
+      reference: {type: [string, "null"], minLength: 1, description: reference archive or results folder}
+      compare:
+        type: object
+        additionalProperties: false
+        required: [rtol, atol]
+        properties:
+          rtol: {type: number, minimum: 0}
+          atol: {type: number, minimum: 0}
+          variables:
+            type: object
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              properties:
+                rtol: {type: number, minimum: 0}
+                atol: {type: number, minimum: 0}
