@@ -471,7 +471,7 @@ class AlphaTildeFit:
 
 
 
-def _lr_quantile_table(level, n_rho=61, n_mc=40000, seed=20210301):
+def _lr_quantile_table(level, n_rho=41, n_mc=20000, seed=20210301):
     """95% (level) quantiles of the local likelihood-ratio statistic at a moving support edge, on a grid of rho.
 
     Local model near the true alpha~ (s = (alpha~ - alpha~_0) n kappa, n kappa the edge drift): the log-likelihood
