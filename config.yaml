@@ -93,6 +93,40 @@ fit:
 #     unit: mm                    # optional: lc, m, mm, um, when the column name does not say
 measurements: []
 
+# Finite elements (paper Figs. 2-3): each seed drop on its film, axisymmetric incompressible
+# neo-Hookean, stretched by the body force alpha = rho g_eff h0 / G (rtgel.cell, rtgel.hyperelastic).
+# Lengths in l_c; alpha dimensionless.
+fem:
+  film_height: 0.05                  # film below the drops (l_c), paper Materials and Methods
+  cell_radius: 4.442882938158366     # pi*sqrt(2) l_c: half the lattice wavelength 2 pi sqrt(2) l_c
+  mesh:
+    maxh_rel: 0.15                   # element size in the drop, relative to h0
+    maxh_max: 0.25                   # cap on any element size (l_c)
+    film_layers: 1                   # elements across the film
+    refine_foot: 0.3                 # element size at the foot, relative to the drop's
+    refine_tip: 0.5                  # element size at the tip, relative to the drop's
+    order: 2                         # displacement order (pressure order - 1), geometry curving order
+  alpha_max: 20.0                    # requested alphas 0, alpha_step, ..., alpha_max
+  alpha_step: 0.25
+  save_alpha: [2.0, 4.0, 6.0, 8.0, 10.0, 12.0]   # alphas at which the deformed mesh and 2W/G are saved
+  continuation:
+    initial_step: 0.25               # first load step in alpha
+    max_step: 1.0
+    grow: 1.6                        # step factor after an easy step
+    shrink: 0.5                      # step factor after a failed step
+    easy_iterations: 3               # Newton iterations that count as an easy step
+    switch_slope: 2.0                # d(lambda)/d(alpha) above which the tip displacement is controlled
+    max_tip_step: 0.1                # largest tip step under displacement control (in h0)
+    max_lambda: 30.0                 # stop beyond this stretch
+    max_steps: 2000
+  newton:
+    atol: 1.0e-9                     # absolute residual tolerance (G = 1, lengths in l_c)
+    rtol: 1.0e-11                    # relative to the load vector
+    max_iterations: 8                # factorisations per solve
+    max_chord_iterations: 20         # extra iterations that reuse a factorisation
+    reuse_contraction: 0.2           # keep a factorisation while the residual drops at least this much
+  threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)
+
 # Plot settings (changing them reruns only figures).
 plotting:
   dpi: 200

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: rtgel configuration (config.yaml). Units are in the key names.
 type: object
 additionalProperties: false
-required: [melts, cylinders_R_m, experiments, instability, shapes, synthetic, fit, measurements, plotting, archive]
+required: [melts, cylinders_R_m, experiments, instability, shapes, synthetic, fit, measurements, plotting, archive, fem]
 
 $defs:
   positive:
@@ -133,6 +133,55 @@ properties:
         column: {type: string, minLength: 1}
         unit: {type: string, description: "lc (h/l_c), m, mm or um"}
         initial: {type: string, description: drop set for mu, sigma (default fit.initial)}
+
+  fem:
+    type: object
+    additionalProperties: false
+    required: [film_height, cell_radius, mesh, alpha_max, alpha_step, save_alpha, continuation, newton, threads]
+    properties:
+      film_height: {$ref: "#/$defs/positive", description: film height below the drops (l_c)}
+      cell_radius: {$ref: "#/$defs/positive", description: unit-cell radius (l_c), pi sqrt(2) in the paper}
+      mesh:
+        type: object
+        additionalProperties: false
+        required: [maxh_rel, maxh_max, film_layers, refine_foot, refine_tip, order]
+        properties:
+          maxh_rel: {$ref: "#/$defs/positive"}
+          maxh_max: {$ref: "#/$defs/positive"}
+          film_layers: {type: integer, minimum: 1}
+          refine_foot: {type: number, exclusiveMinimum: 0, maximum: 1}
+          refine_tip: {type: number, exclusiveMinimum: 0, maximum: 1}
+          order: {type: integer, minimum: 2, maximum: 5}
+      alpha_max: {$ref: "#/$defs/positive"}
+      alpha_step: {$ref: "#/$defs/positive"}
+      save_alpha:
+        type: array
+        items: {type: number, minimum: 0}
+      continuation:
+        type: object
+        additionalProperties: false
+        required: [initial_step, max_step, grow, shrink, easy_iterations, switch_slope, max_tip_step, max_lambda, max_steps]
+        properties:
+          initial_step: {$ref: "#/$defs/positive"}
+          max_step: {$ref: "#/$defs/positive"}
+          grow: {type: number, minimum: 1}
+          shrink: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+          easy_iterations: {type: integer, minimum: 1}
+          switch_slope: {$ref: "#/$defs/positive"}
+          max_tip_step: {$ref: "#/$defs/positive"}
+          max_lambda: {type: number, exclusiveMinimum: 1}
+          max_steps: {type: integer, minimum: 1}
+      newton:
+        type: object
+        additionalProperties: false
+        required: [atol, rtol, max_iterations, max_chord_iterations, reuse_contraction]
+        properties:
+          atol: {$ref: "#/$defs/positive"}
+          rtol: {type: number, minimum: 0}
+          max_iterations: {type: integer, minimum: 1}
+          max_chord_iterations: {type: integer, minimum: 0}
+          reuse_contraction: {type: number, minimum: 0, maximum: 1}
+      threads: {type: integer, minimum: 1}
 
   plotting:
     type: object

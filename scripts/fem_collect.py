@@ -1,0 +1,12 @@
+"""Rule fem_collect: the family's lambda(alpha) and diagnostics in one dataset (paper Fig. 3)."""
+
+import logging
+
+from rtgel.datasets import read_dataset, write_dataset
+from rtgel.hyperelastic import collect_curves
+
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(message)s", force=True)
+ds = collect_curves([read_dataset(p) for p in snakemake.input.curves], read_dataset(snakemake.input.shapes))
+for h, msg, amax in zip(ds.h0_over_lc.values, ds.message.values, ds.max_alpha_reached.values):
+    logging.info("h0/l_c = %.4f: max alpha %g; %s", h, amax, msg)
+write_dataset(ds, snakemake.output[0], rule="fem_collect", params=snakemake.params.fem)
