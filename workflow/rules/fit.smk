@@ -36,7 +36,12 @@ def fit_experiment(dataset):
         pat = config["synthetic"]["patterns"][name]
         w2 = float(
             omega2_for_alpha_tilde(
-                exp["gamma_N_per_m"], exp["rho_kg_per_m3"], exp["R_m"], exp["omega1_rpm"], pat["G_Pa"], pat["alpha_tilde"]
+                exp["gamma_N_per_m"],
+                exp["rho_kg_per_m3"],
+                exp["R_m"],
+                exp["omega1_rpm"],
+                pat["G_Pa"],
+                pat["alpha_tilde"],
             )
         )
         if exp.get("omega2_rpm") is not None and abs(exp["omega2_rpm"] / w2 - 1) > 1e-3:
@@ -77,6 +82,27 @@ def initial_fit_input(wildcards):
     return [] if name == "paper" else [f"{FITS}/initial_{name}.nc"]
 
 
+def heights_input(wildcards):
+    return heights_file(wildcards.dataset)
+
+
+def spec_param(wildcards):
+    return height_spec(wildcards.dataset)
+
+
+def experiment_param(wildcards):
+    return fit_experiment(wildcards.dataset)
+
+
+def truth_param(wildcards):
+    """For a synthetic pattern, the parameters it was drawn with (alpha~, G, n); else nothing."""
+    if not wildcards.dataset.startswith("synthetic_"):
+        return {}
+    return config["synthetic"]["patterns"].get(
+        wildcards.dataset[len("synthetic_") :], {}
+    )
+
+
 def fem_input(wildcards=None):
     return [FEM_DATASET] if config["fit"]["use_fem"] else []
 
@@ -89,7 +115,9 @@ def check_fit_config():
         raise ValueError(f"config: measurements: duplicate names {sorted(dup)}")
     for name in config["synthetic"]["patterns"]:
         if name not in config["experiments"]:
-            raise ValueError(f"config: synthetic.patterns.{name}: no experiment of that name in experiments")
+            raise ValueError(
+                f"config: synthetic.patterns.{name}: no experiment of that name in experiments"
+            )
         fit_experiment(f"synthetic_{name}")
     known = set(drop_sets()) | {"paper"}
     for m in config["measurements"]:
@@ -98,13 +126,19 @@ def check_fit_config():
             raise ValueError(f"{where}: unknown experiment {m['experiment']!r}")
         exp = experiment_params(m["experiment"])
         if m["kind"] == "hairs" and exp.get("omega2_rpm") is None:
-            raise ValueError(f"{where}: experiment {m['experiment']!r} has no omega2_rpm, needed for G")
+            raise ValueError(
+                f"{where}: experiment {m['experiment']!r} has no omega2_rpm, needed for G"
+            )
         if initial_set(m["name"]) not in known:
-            raise ValueError(f"{where}: initial {initial_set(m['name'])!r} is not a drop set ({sorted(known)})")
+            raise ValueError(
+                f"{where}: initial {initial_set(m['name'])!r} is not a drop set ({sorted(known)})"
+            )
         lc, _, _ = process_numbers(exp)
         read_heights(m["path"], lc_m=lc, **height_spec(m["name"]))
     if config["fit"]["initial"] not in known:
-        raise ValueError(f"config: fit.initial {config['fit']['initial']!r} is not a drop set ({sorted(known)})")
+        raise ValueError(
+            f"config: fit.initial {config['fit']['initial']!r} is not a drop set ({sorted(known)})"
+        )
     if config["fit"]["beta_source"] == "fem" and not config["fit"]["use_fem"]:
         raise ValueError("config: fit.beta_source is fem but fit.use_fem is false")
 
@@ -135,7 +169,7 @@ rule synthetic_data:
 
 rule fit_initial:
     input:
-        heights=lambda wc: heights_file(wc.dataset),
+        heights=heights_input,
         shapes=f"{RESULTS}/shapes/shapes.nc",
     output:
         nc=f"{FITS}/initial_{{dataset}}.nc",
@@ -143,8 +177,8 @@ rule fit_initial:
     log:
         f"{RESULTS}/logs/fit_initial_{{dataset}}.log",
     params:
-        spec=lambda wc: height_spec(wc.dataset),
-        experiment=lambda wc: fit_experiment(wc.dataset),
+        spec=spec_param,
+        experiment=experiment_param,
         cut=config["fit"]["cut_at_stability_limit"],
     script:
         "../../scripts/fit_initial.py"
@@ -172,7 +206,7 @@ rule fit_beta:
 
 rule fit_G:
     input:
-        heights=lambda wc: heights_file(wc.dataset),
+        heights=heights_input,
         shapes=f"{RESULTS}/shapes/shapes.nc",
         beta=f"{FITS}/beta.nc",
         initial=initial_fit_input,
@@ -183,12 +217,10 @@ rule fit_G:
     log:
         f"{RESULTS}/logs/fit_G_{{dataset}}.log",
     params:
-        spec=lambda wc: height_spec(wc.dataset),
-        experiment=lambda wc: fit_experiment(wc.dataset),
+        spec=spec_param,
+        experiment=experiment_param,
         fit=config["fit"],
-        truth=lambda wc: config["synthetic"]["patterns"].get(wc.dataset[len("synthetic_") :], {})
-        if wc.dataset.startswith("synthetic_")
-        else {},
+        truth=truth_param,
     script:
         "../../scripts/fit_G.py"
 
