@@ -102,6 +102,7 @@ fem:
   mesh:
     maxh_rel: 0.15                   # element size in the drop, relative to h0
     maxh_max: 0.25                   # cap on any element size (l_c)
+    maxh_min: 0.05                   # floor of the drop's element size (l_c)
     film_layers: 1                   # elements across the film
     refine_foot: 0.3                 # element size at the foot, relative to the drop's
     refine_tip: 0.5                  # element size at the tip, relative to the drop's

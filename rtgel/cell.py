@@ -34,7 +34,8 @@ CELL_RADIUS = float(np.pi * np.sqrt(2.0))
 class MeshSpec:
     """Mesh resolution of the unit cell (lengths in l_c unless relative).
 
-    maxh_rel: element size in the drop relative to h0; maxh_max: cap on any element size;
+    maxh_rel: element size in the drop relative to h0, clipped to [maxh_min, maxh_max] (flat drops
+    would otherwise get needlessly many elements along their wide, thin body);
     film_layers: elements across the film (sets the size on the film's edges);
     refine_foot, refine_tip: size at the foot and the tip relative to the drop's element size;
     order: polynomial order of the displacement (pressure order - 1), also the geometry's curving order.
@@ -42,6 +43,7 @@ class MeshSpec:
 
     maxh_rel: float = 0.15
     maxh_max: float = 0.25
+    maxh_min: float = 0.05
     film_layers: int = 1
     refine_foot: float = 0.3
     refine_tip: float = 0.5
@@ -52,6 +54,7 @@ class MeshSpec:
         d = asdict(self)
         d["maxh_rel"] /= factor
         d["maxh_max"] /= factor
+        d["maxh_min"] /= factor
         d["film_layers"] = max(1, int(round(self.film_layers * factor)))
         return MeshSpec(**d)
 
@@ -94,7 +97,7 @@ def cell_geometry(r, z, film_height=FILM_HEIGHT, radius=CELL_RADIUS, spec: MeshS
         raise ValueError("the profile must run from the tip on the axis (r = 0) to the foot on the film (z = 0)")
     if not 0 < r_foot < radius:
         raise ValueError(f"the foot radius {r_foot} must lie inside the cell radius {radius}")
-    h_drop = min(spec.maxh_max, spec.maxh_rel * h0)
+    h_drop = min(spec.maxh_max, max(spec.maxh_min, spec.maxh_rel * h0))
     h_film = min(h_drop, film_height / spec.film_layers)
 
     H = film_height
@@ -158,3 +161,31 @@ def build_cell(r, z, film_height=FILM_HEIGHT, radius=CELL_RADIUS, spec: MeshSpec
 def drop_cell(drop, film_height=FILM_HEIGHT, radius=CELL_RADIUS, spec: MeshSpec | None = None) -> Cell:
     """The unit cell of a rtgel.pendant.PendantDrop."""
     return build_cell(drop.r, drop.z, film_height, radius, spec)
+
+
+def cylinder_cell(radius: float, height: float, maxh: float, order: int = 2) -> Cell:
+    """A solid cylinder (radius, height) bonded at its base z = 0: the verification case of a
+    column hanging under its own weight. Boundaries: base (bonded), axis, surface (the free lateral
+    side and top). Its 'tip' is the top centre; its 'edge' the base rim (u_z = 0 there), so the
+    stretch is (height + u_z(top)) / height."""
+    import ngsolve
+    from netgen.occ import OCCGeometry, Rectangle, X, Y
+
+    face = Rectangle(radius, height).Face()
+    face.edges.Min(Y).name = "base"
+    face.edges.Min(X).name = "axis"
+    face.edges.Max(X).name = "surface"
+    face.edges.Max(Y).name = "surface"
+    spec = MeshSpec(maxh_rel=maxh / height, maxh_max=maxh, maxh_min=maxh, order=order)
+    mesh = ngsolve.Mesh(OCCGeometry(face, dim=2).GenerateMesh(maxh=maxh))
+    mesh.Curve(order)
+    return Cell(
+        mesh=mesh,
+        h0=float(height),
+        film_height=0.0,
+        radius=float(radius),
+        r_foot=float(radius),
+        spec=spec,
+        profile_r=np.array([0.0, radius]),
+        profile_z=np.array([height, height]),
+    )

@@ -89,7 +89,7 @@ class ContinuationSettings:
     max_tip_step: float = 0.1
     #: tip control gives up below this tip step (in h0) or after this many failures in a row
     min_tip_step: float = 1e-3
-    max_tip_failures: int = 6
+    max_tip_failures: int = 4
     max_lambda: float = 30.0
     max_steps: int = 2000
 
@@ -193,8 +193,15 @@ class NeoHookeanCell:
         return float(ng.Integrate((self._J - 1) * ng.x * ng.dx, self.cell.mesh) / self.reference_volume)
 
     def energy_density_2W(self):
-        """2W/G = tr C - 3 as an ngsolve CoefficientFunction (incompressible neo-Hookean)."""
-        return self._I1 - 3
+        """2W/G as a CoefficientFunction: the isochoric form J^(-2/3) tr C - 3.
+
+        It equals tr C - 3 (= lambda_1^2 + lambda_2^2 + lambda_3^2 - 3, the paper's 2W/G) where
+        det F = 1; the mixed formulation enforces det F = 1 only weakly, so pointwise tr C - 3
+        could dip slightly below zero, while the isochoric form is >= 0 by construction.
+        """
+        import ngsolve as ng
+
+        return self._I1 * ng.IfPos(self._J, self._J, 1e-12) ** (-2.0 / 3.0) - 3
 
     def _point_functional(self, point):
         """The vector e with e . vec = u_z(point), built by evaluating unit dofs (vertex dofs only)."""
@@ -557,7 +564,7 @@ def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings
             problem.restore(saved)
             failed += 1
             step *= s.shrink
-            if step < s.initial_step / 8:
+            if step < s.initial_step / 4:
                 mode, dtip, history = "tip", 0.02 * h0, []
             continue
 
@@ -701,6 +708,7 @@ def solve_drop(
     save_alphas = np.array(sorted(float(a) for a in save_alphas if np.any(np.isclose(alphas, a, atol=1e-12))))
     save_alphas = np.array([alphas[np.argmin(abs(alphas - a))] for a in save_alphas])
     t0 = time.perf_counter()
+    c0 = time.process_time()
     with ng.TaskManager():
         cell = cellmod.build_cell(r, z, film_height, radius, spec)
         problem = NeoHookeanCell(cell, newton)
@@ -717,7 +725,9 @@ def solve_drop(
 
         curve = continuation(problem, alphas, settings, save_alphas, on_save)
     total = time.perf_counter() - t0
-    return curve_dataset(curve, cell, problem, save_alphas, (sr, sz, surf), (vr, vz, tris, vert), total, spec, settings, newton)
+    ds = curve_dataset(curve, cell, problem, save_alphas, (sr, sz, surf), (vr, vz, tris, vert), total, spec, settings, newton)
+    ds["cpu_time"] = ((), time.process_time() - c0, {"units": "s", "long_name": "CPU time of mesh, setup and continuation (all threads)"})
+    return ds
 
 
 def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, total_time, spec, settings, newton):

@@ -144,10 +144,11 @@ properties:
       mesh:
         type: object
         additionalProperties: false
-        required: [maxh_rel, maxh_max, film_layers, refine_foot, refine_tip, order]
+        required: [maxh_rel, maxh_max, maxh_min, film_layers, refine_foot, refine_tip, order]
         properties:
           maxh_rel: {$ref: "#/$defs/positive"}
           maxh_max: {$ref: "#/$defs/positive"}
+          maxh_min: {$ref: "#/$defs/positive"}
           film_layers: {type: integer, minimum: 1}
           refine_foot: {type: number, exclusiveMinimum: 0, maximum: 1}
           refine_tip: {type: number, exclusiveMinimum: 0, maximum: 1}

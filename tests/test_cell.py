@@ -1,0 +1,67 @@
+"""The unit cell of the drop lattice (rtgel.cell): geometry, boundaries, mesh."""
+
+import numpy as np
+import pytest
+
+ng = pytest.importorskip("ngsolve")
+
+from rtgel.cell import CELL_RADIUS, FILM_HEIGHT, MeshSpec, cylinder_cell, drop_cell
+from rtgel.pendant import pendant_drop
+
+COARSE = MeshSpec(maxh_rel=0.3, maxh_max=0.4, refine_foot=0.5, refine_tip=0.5)
+
+
+@pytest.fixture(scope="module")
+def drop():
+    return pendant_drop(1.0, n_points=101)
+
+
+def test_cell_constants():
+    """The paper's cell: film 0.05 l_c, radius pi sqrt(2) l_c (half the wavelength 2 pi sqrt(2) l_c)."""
+    assert FILM_HEIGHT == 0.05
+    assert CELL_RADIUS == pytest.approx(np.pi * np.sqrt(2), rel=1e-15)
+
+
+def test_named_boundaries_and_points(drop):
+    """Every boundary carries one of the names the solver's boundary conditions refer to."""
+    cell = drop_cell(drop, spec=COARSE)
+    assert set(cell.mesh.GetBoundaries()) == {"base", "axis", "outer", "surface"}
+    assert {"tip", "edge", "foot"} <= set(cell.mesh.GetBBoundaries())
+
+
+def test_cell_volume_matches_the_shape_integration(drop):
+    """The meshed (curved, order 2) cell's volume 2 pi * integral of r equals the drop volume of
+    the independent ODE integration (rtgel.pendant) plus the film cylinder pi R^2 H."""
+    cell = drop_cell(drop, spec=COARSE)
+    volume = 2 * np.pi * ng.Integrate(ng.x * ng.dx, cell.mesh)
+    expected = drop.volume + np.pi * CELL_RADIUS**2 * FILM_HEIGHT
+    assert volume == pytest.approx(expected, rel=2e-5)
+
+
+def test_boundary_lengths(drop):
+    """Axis length h0 + film; base and outer side the cell radius and the film height."""
+    mesh = drop_cell(drop, spec=COARSE).mesh
+    length = lambda name: ng.Integrate(ng.CF(1) * ng.ds(name), mesh)
+    assert length("axis") == pytest.approx(drop.h0 + FILM_HEIGHT, rel=1e-10)
+    assert length("base") == pytest.approx(CELL_RADIUS, rel=1e-10)
+    assert length("outer") == pytest.approx(FILM_HEIGHT, rel=1e-10)
+    arc = drop.arc_length + (CELL_RADIUS - drop.r_foot)
+    assert length("surface") == pytest.approx(arc, rel=1e-5)
+
+
+def test_refinement_makes_finer_meshes(drop):
+    """MeshSpec.refined divides the element size: more elements, same geometry."""
+    n1 = drop_cell(drop, spec=COARSE).mesh.ne
+    n2 = drop_cell(drop, spec=COARSE.refined(2)).mesh.ne
+    assert n2 > 2 * n1
+
+
+def test_foot_outside_the_cell_is_refused(drop):
+    with pytest.raises(ValueError, match="foot radius"):
+        drop_cell(drop, radius=0.5 * drop.r_foot, spec=COARSE)
+
+
+def test_cylinder_cell():
+    cell = cylinder_cell(0.1, 2.0, maxh=0.05)
+    assert set(cell.mesh.GetBoundaries()) == {"base", "axis", "surface"}
+    assert ng.Integrate(ng.x * ng.dx, cell.mesh) == pytest.approx(0.1**2 / 2 * 2.0, rel=1e-12)
