@@ -22,6 +22,11 @@ experiments:
     R_m: 0.0636
     omega1_rpm: 400.0
     omega2_rpm: 1000.0
+  # Fig. 2 (PDMS, R = 6.36 cm). The paper does not give Omega1 for this run: 400 rpm is illustrative.
+  fig2_pdms:
+    melt: PDMS
+    R_m: 0.0636
+    omega1_rpm: 400.0
   # Fig. 4B-D (VPS-8, R = 63.6 mm, Omega1 = 400 rpm). The paper reports alpha~ and the fitted G of these
   # patterns, not Omega2, so omega2_rpm is left out here: the fit rules derive it from synthetic.patterns
   # below through alpha~ = rho g_eff l_c / G (params.omega2_for_alpha_tilde): 644.9, 813.6, 1332.5 rpm.
@@ -106,6 +111,7 @@ fem:
     film_layers: 1                   # elements across the film
     refine_foot: 0.3                 # element size at the foot, relative to the drop's
     refine_tip: 0.5                  # element size at the tip, relative to the drop's
+    refine_root: 0.3                 # element size at the root (axis on the bonded base), relative to the drop's
     order: 2                         # displacement order (pressure order - 1), geometry curving order
   alpha_max: 20.0                    # requested alphas 0, alpha_step, ..., alpha_max
   alpha_step: 0.25
@@ -129,10 +135,46 @@ fem:
   threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)
 
 # Plot settings (changing them reruns only figures).
+# FEM runs of given drops for the figures (mesh and solver settings from fem above).
+figures:
+  drop_to_hair:                   # Fig. 1A analogue: drops at Omega1 and the hairs they become at Omega2
+    experiment: fig1_vps8         # Omega1 = 400, Omega2 = 1000 rpm, VPS-8
+    G_from: synthetic_fig4b_vps8  # hair set whose fitted G (results/fits/G_<set>.nc) stretches the drops
+    G_fit: eq3                    # which fit of that set: eq3 or fem
+    h0_over_lc: [0.7, 1.0, 1.5]   # drops drawn side by side at the wavelength 2 pi sqrt(2) l_c
+    n_load: 5                     # requested alphas from 0 to each drop's alpha
+  stretching:                     # Fig. 2B-C: successive acceleration steps
+    experiment: fig2_pdms
+    G_Pa: 224.0
+    omega_steps_rpm: [600.0, 800.0, 1000.0, 1200.0, 1400.0, 1600.0]
+    h0_over_lc: [0.75, 1.25, 1.75, 2.1]
+    n_omega: 23                   # speeds of the h(Omega) curves, Omega1 to the last step
+    measured: null                # optional CSV of measured steady heights: drop, omega_rpm, h_mm
+
+# Plot settings (changing them reruns only figures). The top-level keys are shared by every figure;
+# each subsection belongs to one figure (changing it reruns only that figure).
 plotting:
   dpi: 200
   column_width_in: 3.42
   colormap: viridis
+  hairs:                          # Fig. 4A-D
+    bins: 30
+    n_curve_points: 300
+  evolution:                      # Fig. 4F
+    alpha_tilde_max: 12.0
+    n_curves: 25
+    h_over_lc_max: 6.0
+    n_curve_points: 300
+  fem_vs_model:                   # Eq. 3 against the FEM surface for one hair set (Fig. 4D)
+    dataset: synthetic_fig4d_vps8
+    bins: 30
+  drop_to_hair:                   # Fig. 1A
+    scale_bar_mm: 1.0
+  stretching:                     # Fig. 2B-C
+    shown_h0_over_lc: 2.1         # the drop of panel B
+    drops_per_row: 3
+    scale_bar_mm: 0.5
+    energy_colormap: magma
 
 # Archive and comparison of result sets (`snakemake archive`, `snakemake compare_reference`,
 # `python -m rtgel verify|compare`).

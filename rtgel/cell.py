@@ -37,7 +37,8 @@ class MeshSpec:
     maxh_rel: element size in the drop relative to h0, clipped to [maxh_min, maxh_max] (flat drops
     would otherwise get needlessly many elements along their wide, thin body);
     film_layers: elements across the film (sets the size on the film's edges);
-    refine_foot, refine_tip: size at the foot and the tip relative to the drop's element size;
+    refine_foot, refine_tip, refine_root: size at the foot, the tip and the root (axis at the
+    bonded base, where the stretched hair's weight concentrates) relative to the drop's element size;
     order: polynomial order of the displacement (pressure order - 1), also the geometry's curving order.
     """
 
@@ -47,6 +48,7 @@ class MeshSpec:
     film_layers: int = 1
     refine_foot: float = 0.3
     refine_tip: float = 0.5
+    refine_root: float = 0.3
     order: int = 2
 
     def refined(self, factor: float) -> "MeshSpec":
@@ -132,6 +134,10 @@ def cell_geometry(r, z, film_height=FILM_HEIGHT, radius=CELL_RADIUS, spec: MeshS
             v.maxh = max(spec.refine_foot * h_drop, 0.5 * h_film)
         elif abs(x - radius) < 1e-12 and abs(y) < 1e-12:
             v.name = "edge"
+        elif abs(x) < 1e-12 and abs(y + H) < 1e-12:
+            # the hair's root: the whole drop's weight passes through the film under the axis
+            v.name = "root"
+            v.maxh = max(spec.refine_root * h_drop, h_film / 2)
     return OCCGeometry(face, dim=2), h_drop
 
 

@@ -92,6 +92,9 @@ class ContinuationSettings:
     max_tip_failures: int = 4
     max_lambda: float = 30.0
     max_steps: int = 2000
+    #: the displacement controlled past load maxima: "tip" (u_z at the tip) or "work" (the load's
+    #: work-conjugate mean displacement, which keeps rising where the tip alone turns back)
+    control: str = "work"
 
 
 class NeoHookeanCell:
@@ -145,6 +148,13 @@ class NeoHookeanCell:
         self._tip = mesh(*cell.tip)
         self._edge = mesh(*cell.edge)
         self._tip_vector = self._point_functional(cell.tip)
+        # The work-conjugate displacement of the load, scaled so that an affine stretch of the drop
+        # by lambda gives h0 (lambda - 1), like the tip displacement: c . u = h0 * integral of
+        # u_z r / integral over the drop of z r.
+        moment = ng.Integrate(ng.IfPos(ng.y, ng.y, 0) * r * ng.dx, mesh)
+        self._work_vector = self.force.vec.CreateVector()
+        self._work_vector.data = (self.h0 / moment) * self.force.vec
+        self.control = self._tip_vector
 
     @staticmethod
     def deformation_gradient(u):
@@ -312,8 +322,9 @@ class NeoHookeanCell:
 
     def tangent(self, out) -> None:
         """d(state)/d(load) from the last factorisation (K du = f), for the predictor."""
-        if self._inv is None:
+        if self._inv is None or self._stale:
             self.factorise()
+            self._stale = False
         self.solve(self.force.vec, out)
 
     # -- state -----------------------------------------------------------------------------------
@@ -508,7 +519,8 @@ def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings
     path = _Path(problem, alphas, save_alphas, on_save)
     curve = Curve(h0=problem.h0, alphas=alphas, points=path.points)
     h0 = problem.h0
-    e = problem._tip_vector
+    problem.control = problem._work_vector if s.control == "work" else problem._tip_vector
+    e = problem.control
     tangent = problem.gf.vec.CreateVector()
     a0, f0, r0 = problem.assemblies, problem.factorisations, problem.residual_evaluations
 

@@ -1,19 +1,69 @@
 # One rule per figure; FIGURES lists them for the `figures` target.
 
-FIGURES = ["shape_family", "instability"]
+FIGURES = [
+    "shape_family",
+    "instability",
+    "lambda_alpha",
+    "drop_to_hair",
+    "stretching",
+    "hairs",
+    "evolution",
+]
+if config["fit"]["use_fem"]:
+    FIGURES.append("fem_vs_model")
+
+REPORT = "../report"
+
+
+def figure_plotting(name):
+    """The shared plotting keys plus the figure's own subsection (so only that figure reruns)."""
+    shared = {k: v for k, v in config["plotting"].items() if not isinstance(v, dict)}
+    return {**shared, **config["plotting"].get(name, {})}
+
+
+def figure_outputs(name):
+    """PDF, PNG (in the report, with its caption) and the figure's data table."""
+    return {
+        "pdf": f"{RESULTS}/figures/{name}.pdf",
+        "png": report(
+            f"{RESULTS}/figures/{name}.png",
+            caption=f"{REPORT}/{name}.rst",
+            category="Figures",
+        ),
+        "data": f"{RESULTS}/figures/{name}.csv",
+    }
+
+
+def initial_drop_set():
+    """The drop set of Fig. 4A: the one the fits use (synthetic_initial if they use the paper's values)."""
+    name = config["fit"]["initial"]
+    return "synthetic_initial" if name == "paper" else name
+
+
+def fem_settings():
+    """The FEM stage's mesh and solver settings (not its alpha grid, which these runs do not use)."""
+    keys = ("film_height", "cell_radius", "mesh", "newton", "continuation")
+    return {k: config["fem"][k] for k in keys}
+
+
+def shape_settings():
+    return {k: config["shapes"][k] for k in ("n_profile_points", "rtol")}
+
+
+def stretching_measured():
+    path = config["figures"]["stretching"]["measured"]
+    return [path] if path else []
 
 
 rule figure_shape_family:
     input:
         shapes=f"{RESULTS}/shapes/shapes.nc",
     output:
-        pdf=f"{RESULTS}/figures/shape_family.pdf",
-        png=f"{RESULTS}/figures/shape_family.png",
-        data=f"{RESULTS}/figures/shape_family.csv",
+        **figure_outputs("shape_family"),
     log:
         f"{RESULTS}/logs/figure_shape_family.log",
     params:
-        plotting=config["plotting"],
+        plotting=figure_plotting("shape_family"),
     script:
         "../../scripts/figure_shape_family.py"
 
@@ -22,12 +72,133 @@ rule figure_instability:
     input:
         sweep=f"{RESULTS}/shapes/instability.nc",
     output:
-        pdf=f"{RESULTS}/figures/instability.pdf",
-        png=f"{RESULTS}/figures/instability.png",
-        data=f"{RESULTS}/figures/instability.csv",
+        **figure_outputs("instability"),
     log:
         f"{RESULTS}/logs/figure_instability.log",
     params:
-        plotting=config["plotting"],
+        plotting=figure_plotting("instability"),
     script:
         "../../scripts/figure_instability.py"
+
+
+rule figure_lambda_alpha:
+    input:
+        fem=f"{RESULTS}/fem/lambda_alpha.nc",
+    output:
+        pdf=f"{RESULTS}/figures/lambda_alpha.pdf",
+        png=f"{RESULTS}/figures/lambda_alpha.png",
+        data=f"{RESULTS}/figures/lambda_alpha.csv",
+    log:
+        f"{RESULTS}/logs/figure_lambda_alpha.log",
+    params:
+        plotting=config["plotting"],
+    script:
+        "../../scripts/figure_lambda_alpha.py"
+
+
+rule fem_figure_drop_to_hair:
+    input:
+        fit=f"{RESULTS}/fits/G_{config['figures']['drop_to_hair']['G_from']}.nc",
+    output:
+        f"{RESULTS}/fem/figures/drop_to_hair.nc",
+    log:
+        f"{RESULTS}/logs/fem_figure_drop_to_hair.log",
+    threads: config["fem"]["threads"]
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    params:
+        figure=config["figures"]["drop_to_hair"],
+        experiment=experiment_params(config["figures"]["drop_to_hair"]["experiment"]),
+        fem=fem_settings(),
+        shapes=shape_settings(),
+    script:
+        "../../scripts/fem_figure_drops.py"
+
+
+rule fem_figure_stretching:
+    output:
+        f"{RESULTS}/fem/figures/stretching.nc",
+    log:
+        f"{RESULTS}/logs/fem_figure_stretching.log",
+    threads: config["fem"]["threads"]
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    params:
+        figure=config["figures"]["stretching"],
+        experiment=experiment_params(config["figures"]["stretching"]["experiment"]),
+        fem=fem_settings(),
+        shapes=shape_settings(),
+    script:
+        "../../scripts/fem_figure_drops.py"
+
+
+rule figure_drop_to_hair:
+    input:
+        drops=f"{RESULTS}/fem/figures/drop_to_hair.nc",
+    output:
+        **figure_outputs("drop_to_hair"),
+    log:
+        f"{RESULTS}/logs/figure_drop_to_hair.log",
+    params:
+        plotting=figure_plotting("drop_to_hair"),
+    script:
+        "../../scripts/figure_drop_to_hair.py"
+
+
+rule figure_stretching:
+    input:
+        drops=f"{RESULTS}/fem/figures/stretching.nc",
+        measured=stretching_measured(),
+    output:
+        **figure_outputs("stretching"),
+    log:
+        f"{RESULTS}/logs/figure_stretching.log",
+    params:
+        plotting=figure_plotting("stretching"),
+    script:
+        "../../scripts/figure_stretching.py"
+
+
+rule figure_hairs:
+    input:
+        initial=f"{RESULTS}/fits/initial_{initial_drop_set()}.nc",
+        hairs=expand(f"{RESULTS}/fits/G_{{dataset}}.nc", dataset=hair_sets()),
+    output:
+        **figure_outputs("hairs"),
+    log:
+        f"{RESULTS}/logs/figure_hairs.log",
+    params:
+        plotting=figure_plotting("hairs"),
+    script:
+        "../../scripts/figure_hairs.py"
+
+
+rule figure_evolution:
+    input:
+        initial=f"{RESULTS}/fits/initial_{initial_drop_set()}.nc",
+        beta=f"{RESULTS}/fits/beta.nc",
+    output:
+        **figure_outputs("evolution"),
+    log:
+        f"{RESULTS}/logs/figure_evolution.log",
+    params:
+        beta_source=config["fit"]["beta_source"],
+        beta_value=config["fit"]["beta_value"],
+        plotting=figure_plotting("evolution"),
+    script:
+        "../../scripts/figure_evolution.py"
+
+
+rule figure_fem_vs_model:
+    input:
+        fit=f"{RESULTS}/fits/G_{config['plotting']['fem_vs_model']['dataset']}.nc",
+    output:
+        **figure_outputs("fem_vs_model"),
+    log:
+        f"{RESULTS}/logs/figure_fem_vs_model.log",
+    params:
+        plotting=figure_plotting("fem_vs_model"),
+    script:
+        "../../scripts/figure_fem_vs_model.py"

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: rtgel configuration (config.yaml). Units are in the key names.
 type: object
 additionalProperties: false
-required: [melts, cylinders_R_m, experiments, instability, shapes, synthetic, fit, measurements, plotting, archive, fem]
+required: [melts, cylinders_R_m, experiments, instability, shapes, synthetic, fit, measurements, plotting, archive, fem, figures]
 
 $defs:
   positive:
@@ -144,7 +144,7 @@ properties:
       mesh:
         type: object
         additionalProperties: false
-        required: [maxh_rel, maxh_max, maxh_min, film_layers, refine_foot, refine_tip, order]
+        required: [maxh_rel, maxh_max, maxh_min, film_layers, refine_foot, refine_tip, refine_root, order]
         properties:
           maxh_rel: {$ref: "#/$defs/positive"}
           maxh_max: {$ref: "#/$defs/positive"}
@@ -152,6 +152,7 @@ properties:
           film_layers: {type: integer, minimum: 1}
           refine_foot: {type: number, exclusiveMinimum: 0, maximum: 1}
           refine_tip: {type: number, exclusiveMinimum: 0, maximum: 1}
+          refine_root: {type: number, exclusiveMinimum: 0, maximum: 1}
           order: {type: integer, minimum: 2, maximum: 5}
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
@@ -184,6 +185,42 @@ properties:
           reuse_contraction: {type: number, minimum: 0, maximum: 1}
       threads: {type: integer, minimum: 1}
 
+  figures:
+    type: object
+    additionalProperties: false
+    required: [drop_to_hair, stretching]
+    properties:
+      drop_to_hair:
+        type: object
+        additionalProperties: false
+        required: [experiment, G_from, G_fit, h0_over_lc, n_load]
+        properties:
+          experiment: {type: string, description: "an experiments key with omega2_rpm"}
+          G_from: {type: string, description: "a hair set (synthetic_<pattern> or a measurement of kind hairs)"}
+          G_fit: {enum: [eq3, fem]}
+          h0_over_lc:
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0, maximum: 2.1528}
+          n_load: {type: integer, minimum: 2}
+      stretching:
+        type: object
+        additionalProperties: false
+        required: [experiment, G_Pa, omega_steps_rpm, h0_over_lc, n_omega, measured]
+        properties:
+          experiment: {type: string}
+          G_Pa: {$ref: "#/$defs/positive"}
+          omega_steps_rpm:
+            type: array
+            minItems: 1
+            items: {$ref: "#/$defs/positive"}
+          h0_over_lc:
+            type: array
+            minItems: 1
+            items: {type: number, exclusiveMinimum: 0, maximum: 2.1528}
+          n_omega: {type: integer, minimum: 2}
+          measured: {type: [string, "null"], minLength: 1, description: "CSV with columns drop, omega_rpm, h_mm"}
+
   plotting:
     type: object
     additionalProperties: false
@@ -192,6 +229,42 @@ properties:
       dpi: {type: integer, minimum: 50}
       column_width_in: {$ref: "#/$defs/positive"}
       colormap: {type: string}
+      hairs:
+        type: object
+        additionalProperties: false
+        properties:
+          bins: {type: integer, minimum: 2}
+          n_curve_points: {type: integer, minimum: 10}
+      evolution:
+        type: object
+        additionalProperties: false
+        properties:
+          alpha_tilde_max: {$ref: "#/$defs/positive"}
+          n_curves: {type: integer, minimum: 2}
+          h_over_lc_max: {$ref: "#/$defs/positive"}
+          n_curve_points: {type: integer, minimum: 10}
+      fem_vs_model:
+        type: object
+        additionalProperties: false
+        properties:
+          dataset: {type: string}
+          bins: {type: integer, minimum: 2}
+      drop_to_hair:
+        type: object
+        additionalProperties: false
+        properties:
+          scale_bar_mm: {$ref: "#/$defs/positive"}
+          fill_color: {type: string}
+      stretching:
+        type: object
+        additionalProperties: false
+        properties:
+          shown_h0_over_lc: {type: [number, "null"]}
+          drops_per_row: {type: integer, minimum: 1}
+          scale_bar_mm: {$ref: "#/$defs/positive"}
+          energy_colormap: {type: string}
+      lambda_alpha:
+        type: object
 
   archive:
     type: object

@@ -1,0 +1,10 @@
+"""Rule figure_lambda_alpha: stretch against dimensionless gravity for the drop family (Fig. 3)."""
+
+from rtgel.datasets import atomic_path, read_dataset
+from rtgel.plotting import lambda_alpha, style
+
+fem = read_dataset(snakemake.input.fem)
+fig = lambda_alpha.plot(fem, snakemake.params.plotting)
+style.save(fig, snakemake.output.pdf, snakemake.output.png, snakemake.params.plotting["dpi"])
+with atomic_path(snakemake.output.data) as tmp:
+    lambda_alpha.figure_data(fem).to_csv(tmp, index=False, float_format="%.8g")
