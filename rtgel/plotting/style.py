@@ -50,3 +50,9 @@ def save(fig, pdf_path, png_path, dpi: int) -> None:
     with atomic_path(png_path) as tmp:
         fig.savefig(tmp, format="png", dpi=dpi, metadata={"Software": None})
     plt.close(fig)
+
+
+def panel_label(ax, letter: str) -> None:
+    """The panel's letter (A, B, ...) in bold at its top-left corner, outside the axes."""
+    ax.text(-0.02, 1.02, letter, transform=ax.transAxes, ha="right", va="bottom", fontweight="bold", fontsize=9)
+

@@ -1,0 +1,130 @@
+"""Fig. 2B-C: a drop stretched by successive acceleration steps, and the steady heights against Omega.
+
+B: the FEM shape of one drop after each speed step, coloured by the neo-Hookean strain-energy density
+2W/G on the deformed mesh, with the initial (Young-Laplace) profile in red. C: steady height h (mm)
+against the speed Omega (rpm) for each drop (FEM, solid), the steps marked, measured points where a
+measurement file is given. Reads the dataset of rule fem_figure_stretching (rtgel.figure_drops).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+from matplotlib import colors
+from matplotlib.tri import Triangulation
+
+from . import style
+
+MEASURED_COLUMNS = ("drop", "omega_rpm", "h_mm")
+
+
+def read_measured(path) -> pd.DataFrame:
+    """Measured steady heights: CSV with columns drop (a label), omega_rpm, h_mm; '#' starts a comment."""
+    table = pd.read_csv(path, comment="#")
+    missing = [c for c in MEASURED_COLUMNS if c not in table.columns]
+    if missing:
+        raise ValueError(f"{path}: missing columns {missing} (needs {list(MEASURED_COLUMNS)})")
+    return table
+
+
+def _shown(ds, plotting):
+    """Index of the drop drawn in panel B: the configured h0/l_c (nearest), default the largest."""
+    h = plotting.get("shown_h0_over_lc")
+    return int(ds.sizes["h0_over_lc"] - 1) if h is None else int(np.argmin(abs(ds["h0_over_lc"].values - float(h))))
+
+
+def _mesh(ds, k, s):
+    """Deformed mesh of drop k at saved step s (mm), mirrored about the axis; and 2W/G per vertex."""
+    lc_mm = 1e3 * float(ds.attrs["lc_m"])
+    d = ds.isel(h0_over_lc=k)
+    tri = d["triangles"].values
+    tri = tri[(tri >= 0).all(axis=1)]
+    r = d["vertex_r"].isel(saved=s).values
+    z = d["vertex_z"].isel(saved=s).values
+    w = d["vertex_two_w"].isel(saved=s).values
+    n = r.size
+    x = np.concatenate([r, -r]) * lc_mm
+    y = np.concatenate([z, z]) * lc_mm
+    t = np.concatenate([tri, tri[:, ::-1] + n])
+    ok = np.isfinite(x) & np.isfinite(y)
+    t = t[ok[t].all(axis=1)]
+    return Triangulation(np.where(ok, x, 0.0), np.where(ok, y, 0.0), t), np.concatenate([w, w])
+
+
+def figure_data(ds: xr.Dataset, plotting: dict) -> pd.DataFrame:
+    """The curves of panel C (drop, h0, Omega, h) and the step points, plus panel B's maximum 2W/G."""
+    rows = []
+    for k, h0 in enumerate(ds["h0_over_lc"].values):
+        d = ds.isel(h0_over_lc=k)
+        ok = d["status"].values == 0
+        rows.append(pd.DataFrame({"panel": "C", "h0_over_lc": h0, "h0_mm": float(d["h0_mm"]), "omega_rpm": d["omega_rpm"].values[ok], "h_mm": d["h_mm"].values[ok], "alpha": d["alpha"].values[ok]}))
+    k = _shown(ds, plotting)
+    d = ds.isel(h0_over_lc=k)
+    top = np.nanmax(d["vertex_two_w"].values, axis=1)
+    rows.append(pd.DataFrame({"panel": "B", "h0_over_lc": float(d["h0_over_lc"]), "h0_mm": float(d["h0_mm"]), "omega_rpm": d["omega_step_rpm"].values, "h_mm": np.nan, "alpha": d["alpha_saved"].values, "max_two_w": top}))
+    return pd.concat(rows, ignore_index=True)
+
+
+def plot(ds: xr.Dataset, plotting: dict, measured: pd.DataFrame | None = None):
+    table = figure_data(ds, plotting)
+    style.apply(plotting)
+    fig = style.plt.figure(figsize=(2.0 * plotting["column_width_in"], 0.4 * 2.0 * plotting["column_width_in"]))
+    sub = fig.subfigures(1, 2, width_ratios=[1.3, 1.0])
+    ax_b = sub[0].subplots()
+    ax_c = sub[1].subplots()
+    lc_mm = 1e3 * float(ds.attrs["lc_m"])
+    k = _shown(ds, plotting)
+    d = ds.isel(h0_over_lc=k)
+    steps = d["omega_step_rpm"].values
+    cmap = style.plt.get_cmap(plotting.get("energy_colormap", "magma"))
+    wmax = float(np.nanmax(d["vertex_two_w"].values))
+    norm = colors.Normalize(0.0, wmax)
+    spacing = 2.2 * float(np.max(d["profile_r"])) * lc_mm
+    top = float(np.nanmax(d["surface_z"].values)) * lc_mm
+    per_row = int(plotting.get("drops_per_row", 3))
+    row_height = 1.1 * top + 0.25 * spacing
+    r0, z0 = d["profile_r"].values * lc_mm, d["profile_z"].values * lc_mm
+    n_rows = (len(steps) + per_row - 1) // per_row
+    for s in range(ds.sizes["saved"]):
+        x0, y0 = (s % per_row) * spacing, -(s // per_row) * row_height
+        tri, w = _mesh(ds, k, s)
+        # only the drop and the film near it: hide triangles beyond half the spacing
+        tri.set_mask(np.abs(tri.x[tri.triangles].mean(axis=1)) > 0.5 * spacing)
+        tri.x = tri.x + x0
+        tri.y = tri.y + y0
+        ax_b.tripcolor(tri, w, shading="gouraud", cmap=cmap, norm=norm, rasterized=True)
+        ax_b.plot(np.concatenate([x0 - r0[::-1], x0 + r0]), y0 + np.concatenate([z0[::-1], z0]), color="red", lw=0.8)
+        ax_b.text(x0, y0 - 0.04 * spacing, rf"$\Omega = {steps[s]:g}$ rpm", ha="center", va="top", fontsize=7)
+    ax_b.set_aspect("equal")
+    ax_b.set_xlim(-0.5 * spacing, (per_row - 0.5) * spacing)
+    ax_b.set_ylim(-(n_rows - 1) * row_height - 0.22 * spacing, 1.05 * top)
+    ax_b.axis("off")
+    bar = plotting.get("scale_bar_mm", 0.5)
+    xb = -0.45 * spacing
+    ax_b.plot([xb, xb], [0.5 * top, 0.5 * top + bar], color="k", lw=2)
+    ax_b.text(xb + 0.03 * spacing, 0.5 * top + 0.5 * bar, f"{bar:g} mm", ha="left", va="center", fontsize=7)
+    ax_b.set_title(rf"FEM, $h_0 = {float(d['h0_mm']):.2f}$ mm ($h_0/\ell_c = {float(d['h0_over_lc']):.2f}$); red: initial profile", fontsize=7)
+    sm = style.plt.cm.ScalarMappable(norm=norm, cmap=cmap)
+    sub[0].colorbar(sm, ax=ax_b, label=r"$2W/G$", shrink=0.7, aspect=25, pad=0.02)
+    style.panel_label(ax_b, "B")
+
+    cmap_c = style.plt.get_cmap(plotting["colormap"])
+    h0s = ds["h0_over_lc"].values
+    hnorm = colors.Normalize(0.0, max(2.2, float(h0s.max())))
+    for kk, h0 in enumerate(h0s):
+        t = table[(table.panel == "C") & (table.h0_over_lc == h0)]
+        c = cmap_c(hnorm(h0))
+        ax_c.plot(t.omega_rpm, t.h_mm, color=c, label=rf"$h_0 = {float(t.h0_mm.iloc[0]):.2f}$ mm")
+        on = t[np.isin(np.round(t.omega_rpm, 6), np.round(steps, 6))]
+        ax_c.plot(on.omega_rpm, on.h_mm, "o", color=c, ms=3, mfc="white", mew=0.9)
+    if measured is not None and len(measured):
+        for j, (label, m) in enumerate(measured.groupby("drop", sort=False)):
+            ax_c.plot(m.omega_rpm, m.h_mm, "s", ms=3.5, color="k", mfc="none", label="measured" if j == 0 else None)
+    ax_c.set_xlabel(r"$\Omega$ (rpm)")
+    ax_c.set_ylabel(r"steady height $h$ (mm)")
+    ax_c.set_ylim(0.0, None)
+    ax_c.legend(frameon=False, loc="upper left", title=f"FEM, G = {float(ds.attrs['G_Pa']):g} Pa", title_fontsize=7)
+    ax_c.set_title(rf"{ds.attrs.get('melt', '')}, $R = {100 * float(ds.attrs['R_m']):.2f}$ cm, $\Omega_1 = {float(ds.attrs['omega1_rpm']):g}$ rpm", fontsize=7)
+    style.panel_label(ax_c, "C")
+    return fig
