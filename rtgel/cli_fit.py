@@ -3,6 +3,11 @@
 No workflow needed. The process parameters give l_c and g_eff (or pass them directly); beta and the
 initial mu, sigma default to the paper's values (beta = 0.29, Fig. 4A: mu = 0.034, sigma = 0.36); the
 cut at the stability limit h0 = 2.1528 l_c is on by default.
+
+With `--drops DROPS.csv` (the initial pattern's drop heights, column h0_over_lc or h0_mm) mu and sigma
+are fitted jointly with alpha~ to the drops and the hairs, and the alpha~ interval is the profile-likelihood
+one (mu, sigma re-maximised at each alpha~), so it carries their uncertainty. Without it, mu and sigma are
+held fixed at --mu, --sigma (the paper's values by default) and taken as exact.
 """
 
 from __future__ import annotations
@@ -37,8 +42,12 @@ def register(subparsers):
     g.add_argument("--g-eff", type=float, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
     m = p.add_argument_group("model")
     m.add_argument("--beta", type=float, default=model.PAPER_BETA, help="beta of Eq. 2")
-    m.add_argument("--mu", type=float, default=stats.PAPER_MU, help="mu of the initial log-normal")
-    m.add_argument("--sigma", type=float, default=stats.PAPER_SIGMA, help="sigma of the initial log-normal")
+    m.add_argument("--drops", default=None, metavar="DROPS.csv",
+                   help="initial-pattern drop heights (h0_over_lc or h0_mm): fit mu, sigma jointly with alpha~")
+    m.add_argument("--drops-column", default=None, help="height column of --drops (default: h0_over_lc, h0_mm, ...)")
+    m.add_argument("--drops-unit", default=None, help="unit of --drops-column: lc, m, mm, um")
+    m.add_argument("--mu", type=float, default=None, help=f"mu of the initial log-normal, held fixed (default {stats.PAPER_MU}; not with --drops)")
+    m.add_argument("--sigma", type=float, default=None, help=f"sigma of the initial log-normal, held fixed (default {stats.PAPER_SIGMA}; not with --drops)")
     m.add_argument("--cut", type=float, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
     m.add_argument("--no-cut", action="store_true", help="no cut (the paper's plain Eq. 4)")
     m.add_argument("--level", type=float, default=0.95, help="confidence level of the intervals")
@@ -64,13 +73,26 @@ def fit_hairs(args) -> dict:
     lc, g = _process(args)
     y = read_heights(args.file, column=args.column, unit=args.unit, lc_m=lc)
     cut = None if args.no_cut else args.cut
-    fit = stats.fit_alpha_tilde(y, beta=args.beta, mu=args.mu, sigma=args.sigma, cut=cut, level=args.level)
+    if args.drops is not None:
+        if args.mu is not None or args.sigma is not None:
+            raise ValueError("pass either --drops (mu, sigma fitted jointly) or --mu/--sigma (held fixed), not both")
+        drops = read_heights(args.drops, column=args.drops_column, unit=args.drops_unit, lc_m=lc)
+        fit = stats.fit_alpha_tilde_joint(y, drops, beta=args.beta, cut=cut, level=args.level)
+    else:
+        mu = stats.PAPER_MU if args.mu is None else args.mu
+        sigma = stats.PAPER_SIGMA if args.sigma is None else args.sigma
+        fit = stats.fit_alpha_tilde(y, beta=args.beta, mu=mu, sigma=sigma, cut=cut, level=args.level)
     out = {
         "file": args.file,
         "n": fit.n,
+        "method": fit.method,
+        "drops_file": args.drops,
+        "n_drops": fit.n_drops,
         "beta": args.beta,
-        "mu": args.mu,
-        "sigma": args.sigma,
+        "mu": fit.mu,
+        "sigma": fit.sigma,
+        "mu_se": fit.mu_se,
+        "sigma_se": fit.sigma_se,
         "cut_h0_over_lc": cut,
         "level": args.level,
         "lc_mm": lc * 1e3,
@@ -81,37 +103,57 @@ def fit_hairs(args) -> dict:
         "alpha_tilde_bias_corrected": fit.alpha_tilde_bc,
         "beta_alpha_tilde": args.beta * fit.alpha_tilde,
         "ci_low_at_support_edge": fit.ci_low_at_edge,
+        "estimate_at_support_edge": fit.mle_at_edge,
+        "interval_one_sided": fit.interval_one_sided,
+        "alpha_tilde_min": fit.alpha_tilde_min,
         "loglik": fit.loglik,
         "ks_statistic": fit.ks_statistic,
         "ks_pvalue": fit.ks_pvalue,
     }
     if g is not None:
         G, G_lo, G_hi = stats.shear_modulus_interval(fit, args.rho, g, lc)
-        out.update(G_Pa=G, G_low_Pa=G_lo, G_high_Pa=G_hi)
+        out.update(G_Pa=G, G_low_Pa=G_lo, G_high_Pa=G_hi, G_bias_corrected_Pa=float(stats.shear_modulus(fit.alpha_tilde_bc, args.rho, g, lc)))
     return out
 
 
 def _table(r) -> str:
     pct = f"{100 * r['level']:g}%"
+    one_sided = r["interval_one_sided"]
+    a_note = " (low end: support edge)" if r["ci_low_at_support_edge"] else ""
+    if one_sided:
+        a_note = " one-sided: estimate at the support edge"
     rows = [
         ("quantity", "estimate", f"{pct} interval"),
-        ("alpha~", f"{r['alpha_tilde']:.4g}", f"[{r['alpha_tilde_low']:.4g}, {r['alpha_tilde_high']:.4g}]" + (" (low end: support edge)" if r["ci_low_at_support_edge"] else "")),
+        ("alpha~", f"{r['alpha_tilde']:.4g}", f"[{r['alpha_tilde_low']:.4g}, {r['alpha_tilde_high']:.4g}]" + a_note),
     ]
     if "G_Pa" in r:
-        rows.append(("G (Pa)", f"{r['G_Pa']:.4g}", f"[{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}]"))
-    rows += [
-        ("alpha~ bias-corrected", f"{r['alpha_tilde_bias_corrected']:.4g}", ""),
-        ("beta alpha~", f"{r['beta_alpha_tilde']:.4g}", ""),
-    ]
+        if one_sided:
+            rows.append(("G (Pa)", f"{r['G_Pa']:.4g}", f"[{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}] one-sided: G <= G(alpha~_min)"))
+        else:
+            rows.append(("G (Pa)", f"{r['G_Pa']:.4g}", f"[{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}]"))
+    rows += [("alpha~ bias-corrected", f"{r['alpha_tilde_bias_corrected']:.4g}", "")]
+    if "G_Pa" in r:
+        rows.append(("G bias-corrected (Pa)", f"{r['G_bias_corrected_Pa']:.4g}", ""))
+    rows.append(("beta alpha~", f"{r['beta_alpha_tilde']:.4g}", ""))
+    if r["method"] == "joint":
+        rows.append(("mu (joint)", f"{r['mu']:.4g}", f"+- {r['mu_se']:.2g} (se)"))
+        rows.append(("sigma (joint)", f"{r['sigma']:.4g}", f"+- {r['sigma_se']:.2g} (se)"))
     w = [max(len(row[i]) for row in rows) for i in range(3)]
-    lines = [f"{r['file']}: n = {r['n']}, beta = {r['beta']:g}, mu = {r['mu']:g}, sigma = {r['sigma']:g}, "
+    ms = (f"mu, sigma fitted jointly with {r['n_drops']} drops of {r['drops_file']}" if r["method"] == "joint"
+          else f"mu = {r['mu']:g}, sigma = {r['sigma']:g} (held fixed)")
+    lines = [f"{r['file']}: n = {r['n']}, beta = {r['beta']:g}, {ms}, "
              f"cut = {r['cut_h0_over_lc'] if r['cut_h0_over_lc'] is None else format(r['cut_h0_over_lc'], '.5g')}, "
              f"l_c = {r['lc_mm']:.4g} mm" + ("" if r["g_eff_m_per_s2"] is None else f", g_eff = {r['g_eff_m_per_s2']:.5g} m/s^2")]
     for i, row in enumerate(rows):
         lines.append("  ".join(c.ljust(w[j]) for j, c in enumerate(row)).rstrip())
         if i == 0:
             lines.append("  ".join("-" * x for x in w))
-    lines.append(f"KS statistic {r['ks_statistic']:.3g} (p = {r['ks_pvalue']:.3g}, optimistic: alpha~ fitted); log-likelihood {r['loglik']:.6g}")
+    if one_sided:
+        lines.append(f"The estimate sits at the support edge alpha~_min = {r['alpha_tilde_min']:.5g}: no smaller alpha~ stretches a drop "
+                     "below the stability limit to the largest hair. The interval's low end is that hard bound (so G's high end is "
+                     "G itself), only its high end is a likelihood crossing; the estimate is biased low, see the bias-corrected value.")
+    lines.append(f"KS statistic {r['ks_statistic']:.3g} (p = {r['ks_pvalue']:.3g}, optimistic: parameters fitted); log-likelihood {r['loglik']:.6g}"
+                 + (" (drops + hairs)" if r["method"] == "joint" else ""))
     if "G_Pa" not in r:
         lines.append("G needs the acceleration jump: pass --omega2 or --g-eff")
     return "\n".join(lines)

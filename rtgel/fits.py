@@ -142,49 +142,97 @@ def select_beta(beta_ds, source, value):
     raise ValueError(f"unknown beta source {source!r}")
 
 
-def hair_fits(name, y, beta, beta_note, mu, sigma, cut, exp, level=0.95, bounds=(1e-3, 60.0), fem=None, fem_extrapolate=None, truth=None):
-    """alpha~ and G of one hair pattern with Eq. 3 (and with the FEM surface if given): (dataset, rows)."""
+METHOD_NOTES = {
+    "joint": "joint ML of alpha~, mu, sigma (initial drops + hairs), alpha~ interval from the profile likelihood",
+    "fixed": "ML of alpha~ with mu, sigma held fixed",
+}
+
+
+def one_sided_note(f: stats.AlphaTildeFit, what="G"):
+    """Note for an interval whose estimate sits at the support edge (empty otherwise)."""
+    if not f.interval_one_sided:
+        return ""
+    if what == "G":
+        return (f"one-sided: the estimate sits at the support edge alpha~_min = {f.alpha_tilde_min:.5g} (no smaller alpha~ "
+                f"can stretch a drop below the stability limit to the largest hair), so G_high = G is the hard bound "
+                f"G(alpha~_min), not a likelihood crossing; the bias-corrected alpha~ is {f.alpha_tilde_bc:.5g}")
+    return f"estimate at the support edge alpha~_min = {f.alpha_tilde_min:.5g}: the interval is one-sided [alpha~_min, high]"
+
+
+def hair_fits(name, y, beta, beta_note, mu, sigma, cut, exp, level=0.95, bounds=(1e-3, 60.0), fem=None, fem_extrapolate=None, truth=None, drops=None):
+    """alpha~ and G of one hair pattern with Eq. 3 (and with the FEM surface if given): (dataset, rows).
+
+    drops: the initial pattern's drop heights h0/l_c. Given, alpha~ is fitted jointly with mu, sigma
+    (``stats.fit_alpha_tilde_joint``; mu, sigma are then only the initial fit's values, for the record);
+    None, mu and sigma are held fixed (``stats.fit_alpha_tilde``). The dataset's attribute fit_method says which.
+    """
     lc, g, rho = process_numbers(exp)
-    fits = {"eq3": stats.fit_alpha_tilde(y, beta=beta, mu=mu, sigma=sigma, cut=cut, level=level, bounds=bounds)}
+    method = "fixed" if drops is None else "joint"
+
+    def fit(**kw):
+        if method == "joint":
+            return stats.fit_alpha_tilde_joint(y, drops, cut=cut, level=level, bounds=bounds, **kw)
+        return stats.fit_alpha_tilde(y, mu=mu, sigma=sigma, cut=cut, level=level, bounds=bounds, **kw)
+
+    fits = {"eq3": fit(beta=beta)}
     if fem is not None:
         tr = stats.SurfaceTransform(*stats.fem_stretch_table(fem), extrapolate=None if fem_extrapolate in (None, "none") else fem_extrapolate)
-        fits["fem"] = stats.fit_alpha_tilde(y, mu=mu, sigma=sigma, cut=cut, level=level, bounds=bounds, transform=tr)
+        fits["fem"] = fit(transform=tr)
     data, rows = {}, []
     y_max = float(np.max(y))
     grid = np.linspace(1e-3, 1.2 * y_max, 400)
+    mnote = METHOD_NOTES[method]
     for key, f in fits.items():
         label = "Eq. 3" if key == "eq3" else "FEM surface"
         data[f"alpha_tilde_{key}"] = _scalar(f.alpha_tilde, "1", f"ML alpha~ = rho g_eff l_c / G ({label})")
         data[f"alpha_tilde_{key}_low"] = _scalar(f.ci_low, "1", f"{level:g} profile-likelihood interval, low ({label})")
         data[f"alpha_tilde_{key}_high"] = _scalar(f.ci_high, "1", f"{level:g} profile-likelihood interval, high ({label})")
         data[f"alpha_tilde_{key}_bc"] = _scalar(f.alpha_tilde_bc, "1", f"alpha~ with the support-edge bias removed ({label})")
-        data[f"loglik_{key}"] = _scalar(f.loglik, "1", f"maximised log-likelihood ({label})")
-        data[f"aic_{key}"] = _scalar(f.aic, "1", f"AIC = 2 - 2 loglik ({label})")
+        data[f"loglik_{key}"] = _scalar(f.loglik, "1", f"maximised log-likelihood ({label}; joint fit: drops + hairs)")
+        data[f"aic_{key}"] = _scalar(f.aic, "1", f"AIC = 2 k - 2 loglik, k = {f.k} ({label})")
         data[f"ks_{key}"] = _scalar(f.ks_statistic, "1", f"KS statistic ({label})")
+        data[f"alpha_tilde_{key}_min"] = _scalar(f.alpha_tilde_min, "1", f"support edge alpha~_min: the largest hair from a drop at the cut ({label})")
+        data[f"alpha_tilde_{key}_at_edge"] = _scalar(float(f.mle_at_edge), "1", f"1 if the estimate sits at the support edge alpha~_min (one-sided interval) ({label})")
+        data[f"mu_{key}"] = _scalar(f.mu, "1", f"mu of log(h0/l_c) used by the hair density ({'fitted jointly' if method == 'joint' else 'held fixed'}; {label})")
+        data[f"sigma_{key}"] = _scalar(f.sigma, "1", f"sigma of log(h0/l_c) used by the hair density ({'fitted jointly' if method == 'joint' else 'held fixed'}; {label})")
+        data[f"loglik_hairs_{key}"] = _scalar(f.loglik_hairs, "1", f"log-likelihood of the hairs alone at the estimate ({label})")
+        if method == "joint":
+            data[f"mu_{key}_se"] = _scalar(f.mu_se, "1", f"standard error of the joint mu (observed information, alpha~ at its estimate; {label})")
+            data[f"sigma_{key}_se"] = _scalar(f.sigma_se, "1", f"standard error of the joint sigma (observed information, alpha~ at its estimate; {label})")
         ok = np.isfinite(f.alpha_tilde)
-        pdf = stats.HairDistribution(f.alpha_tilde, mu=mu, sigma=sigma, cut=cut, transform=stats.Eq3Transform(beta) if key == "eq3" else tr).pdf(grid) if ok else np.full(grid.size, np.nan)
+        pdf = stats.HairDistribution(f.alpha_tilde, mu=f.mu, sigma=f.sigma, cut=cut, transform=stats.Eq3Transform(beta) if key == "eq3" else tr).pdf(grid) if ok else np.full(grid.size, np.nan)
         data[f"pdf_{key}"] = ("y_over_lc", pdf, {"units": "1", "long_name": f"fitted hair density of Eq. 4 ({label})"})
         edge = " (low end at the support edge)" if f.ci_low_at_edge else ""
-        rows.append(_row(name, key, "alpha_tilde", f.alpha_tilde, f.ci_low, f.ci_high, "1", f"ML, {level:g} profile likelihood{edge}; beta: {beta_note if key == 'eq3' else 'FEM surface'}"))
+        one_sided = one_sided_note(f, "alpha_tilde") if ok else ""
+        rows.append(_row(name, key, "alpha_tilde", f.alpha_tilde, f.ci_low, f.ci_high, "1", f"ML, {level:g} profile likelihood{edge}; beta: {beta_note if key == 'eq3' else 'FEM surface'}; method: {mnote}" + (f"; {one_sided}" if one_sided else "")))
         rows.append(_row(name, key, "alpha_tilde_bias_corrected", f.alpha_tilde_bc))
+        rows.append(_row(name, key, "alpha_tilde_min", f.alpha_tilde_min, note="support edge: the largest hair from a drop at the cut"))
+        if method == "joint":
+            rows.append(_row(name, key, "mu_joint", f.mu, f.mu - 1.96 * f.mu_se, f.mu + 1.96 * f.mu_se, note=f"joint with the hairs, {f.n_drops} drops; 95% Wald at fixed alpha~"))
+            rows.append(_row(name, key, "sigma_joint", f.sigma, f.sigma - 1.96 * f.sigma_se, f.sigma + 1.96 * f.sigma_se, note=f"joint with the hairs, {f.n_drops} drops; 95% Wald at fixed alpha~"))
         if key == "eq3":
             rows.append(_row(name, key, "beta", beta, note=beta_note))
             rows.append(_row(name, key, "beta_alpha_tilde", beta * f.alpha_tilde, beta * f.ci_low, beta * f.ci_high, note="the identified product"))
         if g is not None:
             G, G_lo, G_hi = stats.shear_modulus_interval(f, rho, g, lc) if ok else (np.nan,) * 3
+            G_bc = float(stats.shear_modulus(f.alpha_tilde_bc, rho, g, lc)) if ok else np.nan
             data[f"G_{key}"] = _scalar(G, "Pa", f"shear modulus G = rho g_eff l_c / alpha~ ({label})")
             data[f"G_{key}_low"] = _scalar(G_lo, "Pa", f"{level:g} interval of G, low ({label})")
-            data[f"G_{key}_high"] = _scalar(G_hi, "Pa", f"{level:g} interval of G, high ({label})")
-            rows.append(_row(name, key, "G", G, G_lo, G_hi, "Pa"))
-        rows.append(_row(name, key, "loglik", f.loglik))
-        rows.append(_row(name, key, "aic", f.aic, note="k = 1 (alpha~)"))
+            data[f"G_{key}_high"] = _scalar(G_hi, "Pa", f"{level:g} interval of G, high ({label}; = G(alpha~_low), the hard bound G(alpha~_min) when the estimate sits at the support edge)")
+            data[f"G_{key}_bc"] = _scalar(G_bc, "Pa", f"G from the bias-corrected alpha~ ({label})")
+            G_note = one_sided_note(f, "G") if ok else ""
+            rows.append(_row(name, key, "G", G, G_lo, G_hi, "Pa", f"method: {method}" + (f"; {G_note}" if G_note else "")))
+            rows.append(_row(name, key, "G_bias_corrected", G_bc, unit="Pa", note="from the bias-corrected alpha~"))
+        rows.append(_row(name, key, "loglik", f.loglik, note="drops + hairs" if method == "joint" else "hairs"))
+        rows.append(_row(name, key, "aic", f.aic, note=f"k = {f.k} ({'alpha~, mu, sigma' if method == 'joint' else 'alpha~'})"))
         rows.append(_row(name, key, "ks_statistic", f.ks_statistic, note=f"p = {f.ks_pvalue:.3g} (optimistic)"))
     if "fem" in fits:
         d = fits["fem"].aic - fits["eq3"].aic
         data["delta_aic_fem_minus_eq3"] = _scalar(d, "1", "AIC(FEM surface) - AIC(Eq. 3); negative favours the FEM transform")
         rows.append(_row(name, "compare", "delta_aic_fem_minus_eq3", d, note="negative favours the FEM transform"))
     data["h_over_lc"] = ("sample", np.asarray(y, float), {"units": "1", "long_name": "hair height h/l_c (data)"})
-    attrs = {"dataset": name, "beta": beta, "beta_source": beta_note, "mu": mu, "sigma": sigma, "cut_h0_over_lc": "none" if cut is None else cut, "lc_m": lc, "g_eff_m_per_s2": "none" if g is None else g}
+    attrs = {"fit_method": method, "fit_method_note": mnote, "n_drops": 0 if drops is None else int(np.size(drops)),
+             "dataset": name, "beta": beta, "beta_source": beta_note, "mu": mu, "sigma": sigma, "cut_h0_over_lc": "none" if cut is None else cut, "lc_m": lc, "g_eff_m_per_s2": "none" if g is None else g}
     if truth:
         attrs.update({f"true_{k}": v for k, v in truth.items()})
         attrs["synthetic"] = "true"

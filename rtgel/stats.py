@@ -11,6 +11,11 @@ the fitted parameter, so the likelihood is not regular there: it is -inf for eve
 alpha~_min, the value at which the largest hair comes from a drop exactly at the limit. The
 profile-likelihood interval is cut at that edge (and says so).
 
+alpha~ is fitted either with mu, sigma held fixed (``fit_alpha_tilde``: taken as exact) or jointly with them
+from the initial drops and the hairs (``fit_alpha_tilde_joint``: ell = ell_initial(mu, sigma | drops) +
+ell_hairs(alpha~, mu, sigma | hairs), alpha~'s interval from the profile likelihood), which carries the
+initial fit's error into alpha~ and G.
+
 The transform f is either the closed-form model of Eq. 3 (``Eq3Transform``; depends on beta alpha~
 only, so only that product is identified, PHYSICS.md) or the FEM stretch surface lambda(h0/l_c, alpha)
 (``SurfaceTransform``, beyond the paper). G follows from alpha~ = rho g_eff l_c / G.
@@ -20,6 +25,7 @@ Lengths are in l_c throughout.
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -459,6 +465,28 @@ class AlphaTildeFit:
     mu: float = PAPER_MU
     sigma: float = PAPER_SIGMA
     cut: float | None = DEFAULT_CUT
+    #: 'fixed': mu, sigma held at given values (hairs only); 'joint': mu, sigma fitted to drops and hairs together,
+    #: the alpha~ interval from the profile likelihood (mu, sigma re-maximised at each alpha~).
+    method: str = "fixed"
+    #: joint fit: standard errors of mu, sigma (observed information of drops + hairs, alpha~ at its estimate),
+    #: the number of drops, and the two parts of loglik (drops, hairs) at the estimate.
+    mu_se: float = float("nan")
+    sigma_se: float = float("nan")
+    n_drops: int = 0
+    loglik_drops: float = float("nan")
+    loglik_hairs: float = float("nan")
+
+    @property
+    def k(self):
+        """Number of fitted parameters (AIC): alpha~, plus mu and sigma in the joint fit."""
+        return 3 if self.method == "joint" else 1
+
+    @property
+    def interval_one_sided(self):
+        """True when the estimate itself sits at the support edge alpha~_min: then the interval's low end is the
+        estimate (nothing below alpha~_min is possible) and only its high end is a likelihood crossing, so the
+        interval of G = c / alpha~ has G_high = G."""
+        return bool(self.mle_at_edge and self.ci_low_at_edge)
 
     @property
     def beta(self):
@@ -548,6 +576,61 @@ def edge_information_ratio(y, a_hat, a_min, transform, mu, sigma, cut, ll, retur
     return (rho, float(drift)) if return_drift else rho
 
 
+def _interval_1d(ll, a_min, lo, hi, level, edge_stats):
+    """Maximum of a 1-D (profile) log-likelihood ll(alpha~) on [max(lo, alpha~_min), hi] and its interval.
+
+    edge_stats(a_hat) -> (rho, drift) of the local edge model at the estimate (``edge_information_ratio``).
+    Returns a dict of the AlphaTildeFit fields (alpha_tilde, ci_low, ci_high, loglik, ci_low_at_edge,
+    mle_at_edge, rho_edge, lr_threshold, alpha_tilde_bc). Shared by the fixed and the joint fit.
+    """
+    a_lo = max(lo, a_min)
+
+    def nll(a):
+        v = ll(a)
+        return -v if np.isfinite(v) else 1e300
+
+    # The edge itself is feasible (up to round-off); nudge it inside.
+    a_lo_in = a_lo * (1 + 1e-9) + 1e-12 if a_min >= lo else a_lo
+    res = optimize.minimize_scalar(nll, bounds=(a_lo_in, hi), method="bounded", options={"xatol": 1e-7 * max(1.0, a_lo_in)})
+    a_hat, l_hat = float(res.x), -float(res.fun)
+    l_edge = ll(a_lo_in)
+    mle_at_edge = False
+    if np.isfinite(l_edge) and l_edge >= l_hat:
+        a_hat, l_hat, mle_at_edge = a_lo_in, l_edge, True
+    rho_edge, drift = edge_stats(a_hat)
+    a_bc = a_hat - edge_bias(rho_edge) / drift if np.isfinite(drift) else a_hat
+    half = 0.5 * lr_threshold(level, rho_edge)
+
+    def excess(a):
+        v = ll(a)
+        return (l_hat - v if np.isfinite(v) else 1e300) - half
+
+    # upper end
+    step = max(0.05 * a_hat, 1e-3)
+    b = a_hat + step
+    while b < hi and excess(b) < 0:
+        step *= 2
+        b = a_hat + step
+    b = min(b, hi)
+    ci_high = float(optimize.brentq(excess, a_hat, b, xtol=1e-9 * max(1.0, a_hat))) if excess(b) >= 0 else float(b)
+    # lower end
+    if excess(a_lo_in) < 0:
+        ci_low, at_edge = float(a_lo), True
+    else:
+        ci_low, at_edge = float(optimize.brentq(excess, a_lo_in, a_hat, xtol=1e-9 * max(1.0, a_hat))), False
+    return dict(
+        alpha_tilde=a_hat, ci_low=ci_low, ci_high=ci_high, loglik=l_hat, ci_low_at_edge=at_edge, mle_at_edge=mle_at_edge,
+        rho_edge=float(rho_edge), lr_threshold=float(2 * half), alpha_tilde_bc=float(a_bc),
+    )
+
+
+def _support_bounds(y, transform, cut, bounds):
+    lo, hi = float(bounds[0]), float(bounds[1])
+    hi = min(hi, transform.max_alpha_tilde(cut) * (1 - 1e-9))
+    a_min = transform.alpha_tilde_for_edge(float(y.max()), cut) if cut is not None else 0.0
+    return lo, hi, float(a_min)
+
+
 def fit_alpha_tilde(
     y,
     beta=model.PAPER_BETA,
@@ -570,61 +653,228 @@ def fit_alpha_tilde(
     estimated information ratio rho (``edge_information_ratio``). With the plain chi2_1 threshold the
     coverage of a nominal 95% interval is 91-94% on n = 380 (measured); with q it is 95%.
     AIC = 2 k - 2 l with k = 1 (alpha~ is the only parameter fitted to the hairs).
+
+    mu, sigma are taken as exact. When they are themselves estimates (a fitted initial pattern), their
+    error is not propagated and the interval is too narrow: use ``fit_alpha_tilde_joint`` with the drops.
     """
     y = _check_heights(y, "hair heights")
     transform = transform if transform is not None else Eq3Transform(beta)
-    lo, hi = float(bounds[0]), float(bounds[1])
-    hi = min(hi, transform.max_alpha_tilde(cut) * (1 - 1e-9))
-    a_min = transform.alpha_tilde_for_edge(float(y.max()), cut) if cut is not None else 0.0
-    a_lo = max(lo, a_min)
+    lo, hi, a_min = _support_bounds(y, transform, cut, bounds)
     nan = float("nan")
-    if not a_lo < hi:
+    if not max(lo, a_min) < hi:
         return AlphaTildeFit(nan, nan, nan, level, -np.inf, np.inf, y.size, a_min, False, False, nan, nan, transform.describe(), nan, nan, nan, mu, sigma, cut)
 
     def ll(a):
         return hair_loglike(y, a, transform, mu, sigma, cut)
 
-    def nll(a):
-        v = ll(a)
-        return -v if np.isfinite(v) else 1e300
+    def edge_stats(a_hat):
+        if cut is None:
+            return np.inf, np.inf
+        return edge_information_ratio(y, a_hat, a_min, transform, mu, sigma, cut, ll, True)
 
-    # The edge itself is feasible (up to round-off); nudge it inside.
-    a_lo_in = a_lo * (1 + 1e-9) + 1e-12 if a_min >= lo else a_lo
-    res = optimize.minimize_scalar(nll, bounds=(a_lo_in, hi), method="bounded", options={"xatol": 1e-7 * max(1.0, a_lo_in)})
-    a_hat, l_hat = float(res.x), -float(res.fun)
-    l_edge = ll(a_lo_in)
-    mle_at_edge = False
-    if np.isfinite(l_edge) and l_edge >= l_hat:
-        a_hat, l_hat, mle_at_edge = a_lo_in, l_edge, True
-    rho_edge, drift = edge_information_ratio(y, a_hat, a_min, transform, mu, sigma, cut, ll, True) if cut is not None else (np.inf, np.inf)
-    a_bc = a_hat - edge_bias(rho_edge) / drift if np.isfinite(drift) else a_hat
-    half = 0.5 * lr_threshold(level, rho_edge)
-
-    def excess(a):
-        v = ll(a)
-        return (l_hat - v if np.isfinite(v) else 1e300) - half
-
-    # upper end
-    step = max(0.05 * a_hat, 1e-3)
-    b = a_hat + step
-    while b < hi and excess(b) < 0:
-        step *= 2
-        b = a_hat + step
-    b = min(b, hi)
-    ci_high = float(optimize.brentq(excess, a_hat, b, xtol=1e-9 * max(1.0, a_hat))) if excess(b) >= 0 else float(b)
-    # lower end
-    if excess(a_lo_in) < 0:
-        ci_low, at_edge = float(a_lo), True
-    else:
-        ci_low, at_edge = float(optimize.brentq(excess, a_lo_in, a_hat, xtol=1e-9 * max(1.0, a_hat))), False
+    r = _interval_1d(ll, a_min, lo, hi, level, edge_stats)
     ks_stat = ks_p = nan
     if ks:
-        dist = HairDistribution(a_hat, mu=mu, sigma=sigma, cut=cut, transform=transform)
-        r = sps.kstest(y, dist.cdf)
-        ks_stat, ks_p = float(r.statistic), float(r.pvalue)
+        dist = HairDistribution(r["alpha_tilde"], mu=mu, sigma=sigma, cut=cut, transform=transform)
+        t = sps.kstest(y, dist.cdf)
+        ks_stat, ks_p = float(t.statistic), float(t.pvalue)
     return AlphaTildeFit(
-        a_hat, ci_low, ci_high, level, l_hat, 2.0 - 2.0 * l_hat, y.size, float(a_min), at_edge, mle_at_edge,
-        ks_stat, ks_p, transform.describe(), float(rho_edge), float(2 * half), float(a_bc), mu, sigma, cut,
+        n=y.size, level=level, aic=2.0 - 2.0 * r["loglik"], alpha_tilde_min=a_min, ks_statistic=ks_stat, ks_pvalue=ks_p,
+        transform=transform.describe(), mu=mu, sigma=sigma, cut=cut, method="fixed", loglik_hairs=r["loglik"], **r,
+    )
+
+
+# --------------------------------------------------------------------------------------------------
+# Joint fit: drops and hairs together, alpha~ by the profile likelihood
+# --------------------------------------------------------------------------------------------------
+
+
+def _tn_solve(N, S1, S2, L, mu0, s0, tol=1e-13, max_iter=60):
+    """Maximum-likelihood (mu, s) of a normal sample cut above at L (L None: no cut), from its sufficient
+    statistics N, S1 = sum v, S2 = sum v^2 (v = log x), by damped Newton from (mu0, s0).
+
+    Minimises f = log s + (m2 - 2 mu m1 + mu^2) / (2 s^2) + log Phi((L - mu)/s) (the per-sample negative
+    log-likelihood up to constants), with its analytic gradient and Hessian (inverse Mills ratio
+    lam = phi/Phi, lam' = -lam (t + lam)). Returns (mu, s, f, H) with H the per-sample Hessian in (mu, s).
+    The truncated normal is an exponential family on a fixed support, so the optimum is unique.
+    """
+    m1, m2 = S1 / N, S2 / N
+    if L is None:
+        mu = m1
+        s = math.sqrt(max(m2 - m1 * m1, 1e-300))
+        H = np.array([[1 / s**2, 0.0], [0.0, 2 / s**2]])
+        return mu, s, math.log(s) + 0.5, H
+
+    def parts(mu, s):
+        t = (L - mu) / s
+        lnp = float(special.log_ndtr(t))
+        q = m2 - 2 * mu * m1 + mu * mu
+        return t, lnp, q, math.log(s) + 0.5 * q / (s * s) + lnp
+
+    mu, s = float(mu0), float(s0)
+    t, lnp, q, f = parts(mu, s)
+    for _ in range(max_iter):
+        lam = math.exp(-0.5 * t * t - _LOG_SQRT_2PI - lnp)
+        dlam = -lam * (t + lam)
+        s2 = s * s
+        g0 = -(m1 - mu) / s2 - lam / s
+        g1 = 1 / s - q / (s2 * s) - lam * t / s
+        h00 = (1 + dlam) / s2
+        h01 = 2 * (m1 - mu) / (s2 * s) + lam / s2 + dlam * t / s2
+        h11 = -1 / s2 + 3 * q / (s2 * s2) + (dlam * t * t + 2 * lam * t) / s2
+        det = h00 * h11 - h01 * h01
+        if h00 > 0 and det > 0:
+            d0, d1 = -(h11 * g0 - h01 * g1) / det, -(h00 * g1 - h01 * g0) / det
+        else:  # not locally convex in (mu, s): a scaled gradient step
+            d0, d1 = -g0 * s2, -g1 * s2
+        step = 1.0
+        while True:
+            mu_n, s_n = mu + step * d0, s + step * d1
+            if s_n > 0:
+                t_n, lnp_n, q_n, f_n = parts(mu_n, s_n)
+                if f_n <= f + 1e-15 * abs(f):
+                    break
+            step *= 0.5
+            if step < 1e-12:
+                mu_n, s_n, t_n, lnp_n, q_n, f_n = mu, s, t, lnp, q, f
+                break
+        done = abs(mu_n - mu) < tol * (1 + abs(mu)) and abs(s_n - s) < tol * s
+        mu, s, t, lnp, q, f = mu_n, s_n, t_n, lnp_n, q_n, f_n
+        if done:
+            break
+    lam = math.exp(-0.5 * t * t - _LOG_SQRT_2PI - lnp)
+    dlam = -lam * (t + lam)
+    s2 = s * s
+    H = np.array([
+        [(1 + dlam) / s2, 2 * (m1 - mu) / (s2 * s) + lam / s2 + dlam * t / s2],
+        [2 * (m1 - mu) / (s2 * s) + lam / s2 + dlam * t / s2, -1 / s2 + 3 * q / (s2 * s2) + (dlam * t * t + 2 * lam * t) / s2],
+    ])
+    return mu, s, f, H
+
+
+class JointLikelihood:
+    """ell(alpha~, mu, sigma) = ell_initial(mu, sigma | drops) + ell_hairs(alpha~, mu, sigma | hairs) and its profile.
+
+    The drops and the hairs are independent samples of the same truncated log-normal (different drops: those of
+    the initial pattern and those that became hairs). The inverse transform x(y; alpha~) does not involve mu,
+    sigma, so at fixed alpha~ the hairs are a sample x_i(alpha~) of the drop law, and
+    ell = [truncated log-normal log-likelihood of drops and x_i(alpha~) pooled] + sum log dx_i/dy_i.
+    The profile ell_p(alpha~) = max over (mu, sigma) is therefore a truncated log-normal fit of the pooled
+    sample (``_tn_solve``, warm-started from the previous alpha~).
+    """
+
+    def __init__(self, y, drops, transform, cut=DEFAULT_CUT, mu0=None, sigma0=None):
+        self.y = _check_heights(y, "hair heights")
+        x0 = _check_heights(drops, "drop heights")
+        if cut is not None and np.any(x0 > cut * (1 + _EDGE_RTOL)):
+            raise ValueError(f"{int(np.sum(x0 > cut))} drop heights exceed the cut {cut} (drops above the stability limit drip)")
+        self.transform, self.cut = transform, cut
+        lx0 = np.log(x0)
+        self.n_drops = x0.size
+        self._d1, self._d2 = float(lx0.sum()), float(np.dot(lx0, lx0))
+        self._L = None if cut is None else math.log(cut)
+        self._N = self.n_drops + self.y.size
+        if mu0 is None or sigma0 is None:  # the drops' own truncated fit, from their uncut moments
+            m = self._d1 / self.n_drops
+            mu0, sigma0, _, _ = _tn_solve(self.n_drops, self._d1, self._d2, self._L, m, math.sqrt(max(self._d2 / self.n_drops - m * m, 1e-12)))
+        self._start = (float(mu0), float(sigma0))
+        self._warm = self._start
+        self.evaluations = 0
+
+    def _inverse(self, a):
+        if isinstance(self.transform, SurfaceTransform):
+            return self.transform.inverse(self.y, a, self.cut)
+        return self.transform.inverse(self.y, a)
+
+    def profile_point(self, a):
+        """(ell_p(alpha~), mu_hat(alpha~), sigma_hat(alpha~), per-sample Hessian in (mu, sigma)); -inf off the support."""
+        self.evaluations += 1
+        x, dxdy = self._inverse(a)
+        if not np.all(np.isfinite(x)) or np.any(dxdy <= 0) or np.any(x <= 0):
+            return -np.inf, np.nan, np.nan, None
+        if self.cut is not None and np.max(x) > self.cut * (1 + _EDGE_RTOL):
+            return -np.inf, np.nan, np.nan, None
+        lx = np.log(x)
+        S1, S2 = self._d1 + float(lx.sum()), self._d2 + float(np.dot(lx, lx))
+        try:
+            mu, s, f, H = _tn_solve(self._N, S1, S2, self._L, *self._warm)
+        except (OverflowError, ValueError, ZeroDivisionError):
+            mu, s, f, H = _tn_solve(self._N, S1, S2, self._L, *self._start)
+        if not (np.isfinite(f) and s > 0):
+            return -np.inf, np.nan, np.nan, None
+        self._warm = (mu, s)
+        N = self._N
+        ll = -N * (f + _LOG_SQRT_2PI) - S1 + float(np.sum(np.log(dxdy)))
+        return float(ll), mu, s, H
+
+    def profile(self, a):
+        return self.profile_point(a)[0]
+
+    def loglike(self, a, mu, sigma):
+        """The full ell(alpha~, mu, sigma) and its parts (drops, hairs)."""
+        d = TruncatedLogNormal(mu, sigma, self.cut)
+        n0 = self.n_drops
+        l_drops = -self._d1 - n0 * (math.log(sigma) + _LOG_SQRT_2PI) - 0.5 * (self._d2 - 2 * mu * self._d1 + n0 * mu * mu) / sigma**2 - n0 * d._logmass
+        l_hairs = hair_loglike(self.y, a, self.transform, mu, sigma, self.cut)
+        return float(l_drops + l_hairs), float(l_drops), float(l_hairs)
+
+
+def fit_alpha_tilde_joint(
+    y,
+    drops,
+    beta=model.PAPER_BETA,
+    cut=DEFAULT_CUT,
+    transform=None,
+    level=0.95,
+    bounds=(1e-3, 60.0),
+    ks=True,
+) -> AlphaTildeFit:
+    """Joint maximum likelihood of (alpha~, mu, sigma) from the initial drops and the hairs, alpha~ by its profile.
+
+    ell(alpha~, mu, sigma) = ell_initial(mu, sigma | drops) + ell_hairs(alpha~, mu, sigma | hairs) (``JointLikelihood``).
+    The estimate maximises the profile ell_p(alpha~) = max_{mu, sigma} ell; the interval is
+    {alpha~ >= alpha~_min : 2 (ell_p,max - ell_p(alpha~)) <= q} with the support-edge calibration of
+    ``fit_alpha_tilde``: q from the local edge model with rho = I_p / (n kappa)^2, I_p the curvature of the
+    profile (the efficient information of alpha~, mu and sigma free) and n kappa the edge drift at the fitted
+    mu, sigma (the edge f(cut; alpha~) does not move with mu, sigma, and their scores have mean zero, so the
+    profile's drift is the same as the fixed one's). Unlike the fixed fit, the interval carries the error of
+    mu, sigma. mu_se, sigma_se: observed information of the pooled sample with alpha~ at its estimate.
+    AIC = 2 k - 2 loglik with k = 3 and loglik = ell at the joint estimate (drops + hairs; loglik_hairs is
+    the hair part alone).
+    """
+    y = _check_heights(y, "hair heights")
+    transform = transform if transform is not None else Eq3Transform(beta)
+    J = JointLikelihood(y, drops, transform, cut)
+    lo, hi, a_min = _support_bounds(y, transform, cut, bounds)
+    nan = float("nan")
+    if not max(lo, a_min) < hi:
+        return AlphaTildeFit(nan, nan, nan, level, -np.inf, np.inf, y.size, a_min, False, False, nan, nan, transform.describe(), nan, nan, nan, nan, nan, cut, method="joint", n_drops=J.n_drops)
+    fitted = {}
+
+    def edge_stats(a_hat):
+        _, mu, s, _ = J.profile_point(a_hat)
+        fitted["mu"], fitted["sigma"] = mu, s
+        if cut is None:
+            return np.inf, np.inf
+        return edge_information_ratio(y, a_hat, a_min, transform, mu, s, cut, J.profile, True)
+
+    r = _interval_1d(J.profile, a_min, lo, hi, level, edge_stats)
+    l_hat, mu, s, H = J.profile_point(r["alpha_tilde"])
+    try:
+        cov = np.linalg.inv(J._N * H)
+        mu_se, s_se = float(np.sqrt(cov[0, 0])), float(np.sqrt(cov[1, 1]))
+    except (np.linalg.LinAlgError, TypeError):
+        mu_se = s_se = nan
+    _, l_drops, l_hairs = J.loglike(r["alpha_tilde"], mu, s)
+    ks_stat = ks_p = nan
+    if ks:
+        dist = HairDistribution(r["alpha_tilde"], mu=mu, sigma=s, cut=cut, transform=transform)
+        t = sps.kstest(y, dist.cdf)
+        ks_stat, ks_p = float(t.statistic), float(t.pvalue)
+    return AlphaTildeFit(
+        n=y.size, level=level, aic=6.0 - 2.0 * r["loglik"], alpha_tilde_min=a_min, ks_statistic=ks_stat, ks_pvalue=ks_p,
+        transform=transform.describe(), mu=float(mu), sigma=float(s), cut=cut, method="joint", mu_se=mu_se, sigma_se=s_se,
+        n_drops=J.n_drops, loglik_drops=l_drops, loglik_hairs=l_hairs, **r,
     )
 
 

@@ -1,4 +1,8 @@
-"""Rule fit_G: alpha~ and G of one stretched pattern by maximum likelihood (Eq. 4), Eq. 3 and FEM surface."""
+"""Rule fit_G: alpha~ and G of one stretched pattern by maximum likelihood (Eq. 4), Eq. 3 and FEM surface.
+
+Joint fit of alpha~, mu, sigma with the initial drops when fit.initial (or the measurement's initial) is a
+data set; mu, sigma fixed at the paper's values when it is 'paper'. The output's attribute fit_method says which.
+"""
 
 import pandas as pd
 
@@ -13,16 +17,20 @@ name = snakemake.wildcards.dataset
 lc = process_numbers(p.experiment)[0]
 y = read_heights(snakemake.input.heights, lc_m=lc, **p.spec)
 cut = float(read_dataset(snakemake.input.shapes).attrs["stability_limit_h0_over_lc"]) if cfg["cut_at_stability_limit"] else None
+# A fitted initial set (a data set, not 'paper'): alpha~ is fitted jointly with mu, sigma on its drops and the
+# hairs (profile likelihood), so the interval carries the initial fit's error. 'paper': mu, sigma held fixed.
 if snakemake.input.initial:
     ini = read_dataset(snakemake.input.initial[0])
     mu, sigma = float(ini["mu"]), float(ini["sigma"])
+    drops = ini["h0_over_lc"].values
 else:
     mu, sigma = stats.PAPER_MU, stats.PAPER_SIGMA
+    drops = None
 beta, note = select_beta(read_dataset(snakemake.input.beta), cfg["beta_source"], cfg["beta_value"])
 fem = read_dataset(snakemake.input.fem[0]) if snakemake.input.fem else None
 ds, rows = hair_fits(
     name, y, beta, note, mu, sigma, cut, p.experiment, level=cfg["ci_level"], bounds=cfg["alpha_tilde_bounds"],
-    fem=fem, fem_extrapolate=cfg["fem_extrapolate"], truth=dict(p.truth),
+    fem=fem, fem_extrapolate=cfg["fem_extrapolate"], truth=dict(p.truth), drops=drops,
 )
 write_dataset(ds, snakemake.output.nc, rule="fit_G", params={"dataset": name, "experiment": dict(p.experiment), **cfg})
 with atomic_path(snakemake.output.csv) as tmp:

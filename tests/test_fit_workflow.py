@@ -32,11 +32,12 @@ def test_fit_stage_from_scratch(tmp_path):
     for name, pat in cfg["synthetic"]["patterns"].items():
         ds = read_dataset(tmp_path / f"results/fits/G_synthetic_{name}.nc")
         assert ds.attrs["synthetic"] == "true" and ds.attrs["generating_rule"] == "fit_G"
-        # the set was drawn with beta = 0.29 and fitted with the shape beta: compare the identified product,
-        # within the interval widened by the initial fit's own error (mu, sigma are fitted, not the truth)
+        # the set was drawn with beta = 0.29 and fitted with the shape beta: compare the identified product; the
+        # initial set is a data set, so alpha~ is fitted jointly with mu, sigma and its interval carries their error
+        assert ds.attrs["fit_method"] == "joint" and ds.attrs["n_drops"] == cfg["synthetic"]["initial"]["n"]
         prod = cfg["synthetic"]["beta"] * pat["alpha_tilde"]
         lo, hi = float(ds.alpha_tilde_eq3_low) * ds.attrs["beta"], float(ds.alpha_tilde_eq3_high) * ds.attrs["beta"]
-        assert 0.9 * lo <= prod <= 1.1 * hi
+        assert lo <= prod <= hi
     syn = read_dataset(tmp_path / "results/synthetic/synthetic.nc")
     assert syn.attrs["synthetic"] == "true"
     assert (tmp_path / "results/synthetic/synthetic_initial.csv").read_text().startswith("# SYNTHETIC")

@@ -204,6 +204,9 @@ rule fit_beta:
         "../../scripts/fit_beta.py"
 
 
+# alpha~ and G of one pattern. With a drop set as its initial set (not 'paper'), alpha~ is fitted jointly with
+# mu, sigma on those drops and the hairs (profile-likelihood interval); with 'paper', mu, sigma are held fixed.
+# The dataset's attribute fit_method says which (joint | fixed).
 rule fit_G:
     input:
         heights=heights_input,
