@@ -111,7 +111,7 @@ fem:
     film_layers: 1                   # elements across the film
     refine_foot: 0.3                 # element size at the foot, relative to the drop's
     refine_tip: 0.5                  # element size at the tip, relative to the drop's
-    refine_root: 0.3                 # element size at the root (axis on the bonded base), relative to the drop's
+    refine_root: 1.0                 # element size at the root (axis on the bonded base), relative to the drop's
     order: 2                         # displacement order (pressure order - 1), geometry curving order
   alpha_max: 20.0                    # requested alphas 0, alpha_step, ..., alpha_max
   alpha_step: 0.25
@@ -126,10 +126,12 @@ fem:
     max_tip_step: 0.1                # largest tip step under displacement control (in h0)
     max_lambda: 30.0                 # stop beyond this stretch
     max_steps: 2000
+    control: tip                     # displacement controlled past load maxima: tip | work
+    max_descent: 1.0                 # past a load maximum, stop once alpha falls this far below it
   newton:
     atol: 1.0e-9                     # absolute residual tolerance (G = 1, lengths in l_c)
     rtol: 1.0e-11                    # relative to the load vector
-    max_iterations: 8                # factorisations per solve
+    max_iterations: 6                # factorisations per solve
     max_chord_iterations: 20         # extra iterations that reuse a factorisation
     reuse_contraction: 0.2           # keep a factorisation while the residual drops at least this much
   threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)

@@ -48,7 +48,7 @@ class MeshSpec:
     film_layers: int = 1
     refine_foot: float = 0.3
     refine_tip: float = 0.5
-    refine_root: float = 0.3
+    refine_root: float = 1.0
     order: int = 2
 
     def refined(self, factor: float) -> "MeshSpec":

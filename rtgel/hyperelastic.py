@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -54,7 +54,7 @@ class NewtonSettings:
 
     atol: float = 1e-9
     rtol: float = 1e-11
-    max_iterations: int = 8
+    max_iterations: int = 6
     #: give up after this many iterations in a row that do not reduce the residual
     max_stalls: int = 2
     #: keep the factorisation while each iteration cuts the residual at least by this factor
@@ -89,12 +89,15 @@ class ContinuationSettings:
     max_tip_step: float = 0.1
     #: tip control gives up below this tip step (in h0) or after this many failures in a row
     min_tip_step: float = 1e-3
-    max_tip_failures: int = 4
+    max_tip_failures: int = 2
     max_lambda: float = 30.0
     max_steps: int = 2000
     #: the displacement controlled past load maxima: "tip" (u_z at the tip) or "work" (the load's
     #: work-conjugate mean displacement, which keeps rising where the tip alone turns back)
-    control: str = "work"
+    control: str = "tip"
+    #: past a load maximum, give up once the load has fallen this far below it (the branch
+    #: descends instead of rising again: no larger alpha on the quasi-static path)
+    max_descent: float = 1.0
 
 
 class NeoHookeanCell:
@@ -133,6 +136,7 @@ class NeoHookeanCell:
         self.force.Assemble()
 
         self.freedofs = self.fes.FreeDofs()
+        self._free_mask = np.array([self.freedofs[i] for i in range(len(self.freedofs))], dtype=bool)
         self.res = self.gf.vec.CreateVector()
         self.du = self.gf.vec.CreateVector()
         self.work = self.gf.vec.CreateVector()
@@ -246,10 +250,8 @@ class NeoHookeanCell:
         return self._free_norm(self.res)
 
     def _free_norm(self, vec) -> float:
-        a = vec.FV().NumPy()
-        m = np.asarray(self.freedofs, dtype=bool) if not hasattr(self, "_free_mask") else self._free_mask
-        self._free_mask = m
-        v = a[m]
+        """Max norm over the free dofs (Dirichlet rows of the residual carry no equation)."""
+        v = vec.FV().NumPy()[self._free_mask]
         return float(np.max(np.abs(v))) if v.size else 0.0
 
     def factorise(self) -> None:
@@ -380,41 +382,6 @@ class NeoHookeanCell:
         pts = np.array([v.point for v in mesh.vertices])
         tris = np.array([[v.nr for v in el.vertices] for el in mesh.Elements(ng.VOL)], dtype=np.int64)
         return pts[:, 0], pts[:, 1], tris
-
-
-@dataclass
-class CurvePoint:
-    """The state of the solution at one requested alpha."""
-
-    alpha: float
-    status: int = STATUS_NOT_REACHED
-    stretch: float = float("nan")
-    tip_displacement: float = float("nan")
-    edge_displacement: float = float("nan")
-    newton_iterations: int = 0
-    residual: float = float("nan")
-    volume_change: float = float("nan")
-
-
-@dataclass
-class Curve:
-    """lambda(alpha) of one drop with diagnostics; `saved` holds the fields at the saved alphas."""
-
-    h0: float
-    alphas: np.ndarray
-    points: list
-    max_alpha_reached: float
-    limit_alpha: float = float("nan")  # alpha at a load maximum, if one was passed
-    steps: int = 0
-    failed_steps: int = 0
-    assemblies: int = 0
-    factorisations: int = 0
-    wall_time_s: float = 0.0
-    message: str = ""
-    saved: dict = field(default_factory=dict)
-
-    def array(self, name):
-        return np.array([getattr(p, name) for p in self.points])
 
 
 @dataclass
@@ -618,6 +585,10 @@ def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings
         new_alpha = problem.alpha
         if new_alpha < alpha and not math.isfinite(path.limit_alpha) and alpha >= path.alpha_max:
             path.limit_alpha = alpha  # the load passed a maximum: the loading path snaps here
+        if math.isfinite(path.limit_alpha) and new_alpha < path.limit_alpha - s.max_descent:
+            message = (f"stopped: load maximum at alpha = {path.limit_alpha:.6g}; beyond it the load falls "
+                       f"(to {new_alpha:.6g}) instead of rising again")
+            break
         here = problem.state()
         # requested alphas crossed while the load rises beyond everything met so far
         while not path.done and alpha < path.next_alpha <= new_alpha and path.next_alpha > path.alpha_max - 1e-14:

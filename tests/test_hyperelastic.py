@@ -4,7 +4,6 @@ Small meshes throughout; the mesh-convergence study with the default mesh runs i
 benchmarks/fem_convergence.py (its numbers are quoted in the issue's closing note).
 """
 
-import math
 
 import numpy as np
 import pytest

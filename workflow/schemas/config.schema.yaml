@@ -162,7 +162,7 @@ properties:
       continuation:
         type: object
         additionalProperties: false
-        required: [initial_step, max_step, grow, shrink, easy_iterations, switch_slope, max_tip_step, max_lambda, max_steps]
+        required: [initial_step, max_step, grow, shrink, easy_iterations, switch_slope, max_tip_step, max_lambda, max_steps, control, max_descent]
         properties:
           initial_step: {$ref: "#/$defs/positive"}
           max_step: {$ref: "#/$defs/positive"}
@@ -173,6 +173,8 @@ properties:
           max_tip_step: {$ref: "#/$defs/positive"}
           max_lambda: {type: number, exclusiveMinimum: 1}
           max_steps: {type: integer, minimum: 1}
+          control: {enum: [tip, work]}
+          max_descent: {$ref: "#/$defs/positive"}
       newton:
         type: object
         additionalProperties: false
