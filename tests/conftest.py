@@ -31,6 +31,10 @@ def tiny_config() -> dict:
     cfg["shapes"]["n_profile_points"] = 41
     cfg["instability"]["n_omega1"] = 5
     cfg["plotting"]["dpi"] = 60
+    if "fem" in cfg:  # a coarse mesh and a short alpha range: a few seconds per drop
+        cfg["fem"]["mesh"].update(maxh_rel=0.3, maxh_max=0.4, refine_foot=0.5, refine_tip=0.5)
+        cfg["fem"].update(alpha_max=2.0, alpha_step=0.5, save_alpha=[2.0])
+        cfg["fit"]["fem_alpha_range"] = [0.0, 2.0]
     return cfg
 
 

@@ -40,3 +40,55 @@ def check_config(cfg):
 
 
 check_config(config)
+
+
+# Archive and comparison (rules/archive.smk).
+
+from rtgel.archive import is_dataset_path
+
+
+def dataset_targets():
+    """Every dataset and table the workflow makes: the NetCDF and CSV files under results/.
+
+    Collected from the rules: their outputs without wildcards, and for every file a rule asks for
+    (its inputs), all the outputs of the job that makes it (so the .nc beside a per-job .csv that a
+    collecting rule expands is archived too). A new stage's datasets are archived without an edit
+    here. Figures and their plotted data, logs, archives and reports are left out
+    (rtgel.archive.EXCLUDED_DIRS).
+    """
+    rules_ = list(workflow.rules)
+    wanted = set()
+    for r in rules_:
+        wanted.update(str(f) for f in r.output if "{" not in str(f))
+        wanted.update(str(f) for f in r.input if isinstance(f, str) and "{" not in f)
+    jobs = set()
+    for path in wanted:
+        if not path.startswith(f"{RESULTS}/"):
+            continue
+        producer = next((r for r in rules_ if r.is_producer(path)), None)
+        if producer is not None:
+            wildcards = producer.get_wildcards(path)
+            jobs.update(str(o.apply_wildcards(wildcards)) for o in producer.output)
+    return sorted(p for p in jobs if is_dataset_path(p[len(RESULTS) + 1 :]))
+
+
+def archived_config():
+    """The resolved config the archive records: all of it but the plotting settings, which shape no
+    dataset (so a plotting change reruns only figures, and leaves the archive byte-identical).
+    """
+    return {key: value for key, value in config.items() if key != "plotting"}
+
+
+def archive_path():
+    return f"{RESULTS}/archive/{config['archive']['name']}.tar.gz"
+
+
+def reference_archive(wildcards):
+    """The reference named by archive.reference; stops with the key's name when none is set."""
+    reference = config["archive"]["reference"]
+    if not reference:
+        raise ValueError(
+            "config: archive.reference is null; set it to an archive (.tar.gz) or a results folder "
+            "to compare this run against"
+        )
+    return reference

@@ -1,0 +1,20 @@
+"""Rule archive: the run's datasets, the resolved config and a manifest as one reproducible .tar.gz."""
+
+import json
+import sys
+from pathlib import Path
+
+from rtgel.archive import write_archive
+
+# the rtgel checkout this script belongs to (Snakemake sets __file__ to the real script path)
+repo = Path(__file__).resolve().parents[1]
+manifest = write_archive(
+    snakemake.output[0],
+    snakemake.input,
+    name=snakemake.params.name,
+    config=snakemake.params.config,
+    repo=repo,
+)
+with open(snakemake.log[0], "w") as log:
+    print(f"archived {len(manifest['files'])} files into {snakemake.output[0]}", file=log)
+    print(json.dumps({"git": manifest["git"], "software": manifest["software"]}, indent=2), file=log)
