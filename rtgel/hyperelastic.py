@@ -95,6 +95,9 @@ class ContinuationSettings:
     #: the displacement controlled past load maxima: "tip" (u_z at the tip) or "work" (the load's
     #: work-conjugate mean displacement, which keeps rising where the tip alone turns back)
     control: str = "tip"
+    #: load-step predictor: "tangent" (du/dalpha from the last factorisation) or "quadratic"
+    #: (extrapolation through the last three converged states, tangent until there are three)
+    predictor: str = "quadratic"
     #: past a load maximum, give up once the load has fallen this far below it (the branch
     #: descends instead of rising again: no larger alpha on the quasi-static path)
     max_descent: float = 1.0
@@ -506,7 +509,8 @@ def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings
     dtip = None
     tangent_valid = False
     tip_failures = 0
-    history = []  # converged tip-controlled states (tip, load, vector)
+    history = []
+    load_history = [(0.0, problem.state()[0])]  # converged load-controlled states (alpha, vector)  # converged tip-controlled states (tip, load, vector)
     message = ""
     steps = failed = tip_steps = 0
     while not path.done:
@@ -517,10 +521,18 @@ def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings
         if mode == "load":
             target = min(alpha + step, path.next_alpha)
             saved = problem.state()
-            if not tangent_valid:
-                problem.tangent(tangent)
-                tangent_valid = True
-            problem.gf.vec.data += (problem.body_force(target) - problem.load.Get()) * tangent
+            if len(load_history) >= 3 and s.predictor == "quadratic":
+                # quadratic extrapolation through the last three converged states (no solve)
+                (a1, v1), (a2, v2), (a3, v3) = load_history
+                l1 = (target - a2) * (target - a3) / ((a1 - a2) * (a1 - a3))
+                l2 = (target - a1) * (target - a3) / ((a2 - a1) * (a2 - a3))
+                l3 = (target - a1) * (target - a2) / ((a3 - a1) * (a3 - a2))
+                problem.gf.vec.FV().NumPy()[:] = l1 * v1 + l2 * v2 + l3 * v3
+            else:
+                if not tangent_valid:
+                    problem.tangent(tangent)
+                    tangent_valid = True
+                problem.gf.vec.data += (problem.body_force(target) - problem.load.Get()) * tangent
             problem.set_alpha(target)
             ok, its, res = problem.newton()
             new_lam = problem.stretch() if ok else float("nan")
@@ -532,6 +544,7 @@ def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings
                 tangent_valid = False
                 slope = (new_lam - lam) / (target - alpha)
                 alpha, lam = target, new_lam
+                load_history = (load_history + [(alpha, problem.state()[0])])[-3:]
                 path.alpha_max = max(path.alpha_max, alpha)
                 if target == path.next_alpha:
                     path.record(its, res)
@@ -539,12 +552,14 @@ def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings
                     step = min(step * s.grow, s.max_step)
                 if slope > s.switch_slope:
                     mode, dtip, history = "tip", min(s.max_tip_step, slope * step) * h0, []
+                    load_history = []
                 continue
             problem.restore(saved)
             failed += 1
             step *= s.shrink
             if step < s.initial_step / 4:
                 mode, dtip, history = "tip", 0.02 * h0, []
+                load_history = []
             continue
 
         # -- tip-displacement control -----------------------------------------------------------
@@ -609,6 +624,7 @@ def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings
         history = (history + [(tip + dtip, here[1], here[0])])[-2:]
         if rising_beyond and 0 < local_slope < 0.5 * s.switch_slope:
             mode, step = "load", max(min(d_alpha, s.max_step), s.initial_step / 4)
+            load_history = [(alpha, here[0])]
             continue
         if its <= s.easy_iterations:
             dtip = min(dtip * s.grow, s.max_tip_step * h0)
