@@ -152,6 +152,9 @@ figures:
     h0_over_lc: [0.75, 1.25, 1.75, 2.1]
     n_omega: 23                   # speeds of the h(Omega) curves, Omega1 to the last step
     measured: null                # optional CSV of measured steady heights: drop, omega_rpm, h_mm
+  lambda_alpha:                   # Fig. 3
+    measured: null                # optional CSV of measured drops: h0_over_lc, alpha, lambda (optional
+                                  # alpha_err, lambda_err, experiment)
 
 # Plot settings (changing them reruns only figures). The top-level keys are shared by every figure;
 # each subsection belongs to one figure (changing it reruns only that figure).
@@ -172,6 +175,8 @@ plotting:
     bins: 30
   drop_to_hair:                   # Fig. 1A
     scale_bar_mm: 1.0
+  lambda_alpha:                   # Fig. 3
+    inset_width: 0.42             # inset (the shape family) as a fraction of the axes
   stretching:                     # Fig. 2B-C
     shown_h0_over_lc: 2.1         # the drop of panel B
     drops_per_row: 3

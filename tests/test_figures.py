@@ -7,6 +7,7 @@ log-normal, the pendant-drop solver, Eq. 1 from the process parameters).
 
 from __future__ import annotations
 
+import re
 import struct
 
 import numpy as np
@@ -174,7 +175,8 @@ def test_fem_vs_model_curves_are_the_two_fits(rendered):
 def test_a_plotting_change_reruns_only_that_figure(rendered):
     tmp, cfg = rendered
     cfg = dict(cfg, plotting=dict(cfg["plotting"], hairs=dict(cfg["plotting"]["hairs"], bins=12)))
-    proc = run_snakemake(tmp, cfg, "-n", "figures")
+    # params and inputs only: the code trigger would follow concurrent edits of the library in a checkout
+    proc = run_snakemake(tmp, cfg, "-n", "figures", "--rerun-triggers", "params", "input", "mtime")
     out = proc.stdout + proc.stderr
-    jobs = {line.split()[0] for line in out.split("Job stats:")[1].split("Reasons")[0].splitlines()[3:] if line.strip() and not line.startswith("total")}
+    jobs = set(re.findall(r"^(\w+)\s+\d+$", out.split("Job stats:")[1], flags=re.M)) - {"total"}
     assert jobs == {"figure_hairs", "figures"}, out[-2000:]

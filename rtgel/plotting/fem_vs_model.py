@@ -43,14 +43,18 @@ def plot(ds: xr.Dataset, plotting: dict):
         m = table[table.curve == f"model_{key}"]
         if m.empty:
             continue
-        ax.plot(m.x, m.y, color=color, ls=ls, lw=1.3, label=f"Eq. 4 with {label}")
         a, lo, hi = (float(ds[f"alpha_tilde_{key}{s}"]) for s in ("", "_low", "_high"))
+        if not np.isfinite(a) or not np.isfinite(m.y).any():
+            # the FEM curves stop (converged alpha) before the stretch the largest hair needs
+            lines.append(f"{label}: no fit (the FEM curves do not reach\nthe stretch of the largest hair; fit.fem_extrapolate)")
+            continue
+        ax.plot(m.x, m.y, color=color, ls=ls, lw=1.3, label=f"Eq. 4 with {label}")
         G = float(ds[f"G_{key}"]) if f"G_{key}" in ds else np.nan
         lines.append(rf"{label}: $\tilde\alpha = {a:.2f}$ [{lo:.2f}, {hi:.2f}], $G = {G:.1f}$ Pa")
-    if "delta_aic_fem_minus_eq3" in ds:
-        lines.append(rf"$\Delta$AIC (FEM $-$ Eq. 3) $= {float(ds['delta_aic_fem_minus_eq3']):.1f}$")
-    else:
+    if "delta_aic_fem_minus_eq3" not in ds:
         lines.append("no FEM fit in this dataset (fit.use_fem false)")
+    elif np.isfinite(float(ds["delta_aic_fem_minus_eq3"])):
+        lines.append(rf"$\Delta$AIC (FEM $-$ Eq. 3) $= {float(ds['delta_aic_fem_minus_eq3']):.1f}$")
     ax.text(0.97, 0.62, "\n".join(lines), transform=ax.transAxes, ha="right", va="top", fontsize=6.5, linespacing=1.4)
     ax.set_xlabel(r"$h/\ell_c$")
     ax.set_ylabel("probability density")

@@ -1,8 +1,10 @@
-"""Stretch against dimensionless gravity for the family of drops (a first rendering of Fig. 3).
+"""Fig. 3: stretch against dimensionless gravity for the family of drops.
 
 FEM curves lambda(alpha) (results/fem/lambda_alpha.nc), one per seed drop, coloured by h0/l_c;
 points on a branch reached after a load maximum drawn as open markers; Eq. 3 with beta from the
-shape (the reference drop h0 = l_c) dashed, its second-order expansion dotted.
+shape (the reference drop h0 = l_c) dashed, its second-order expansion dotted; the shape family as
+an inset with a scale bar of l_c (results/shapes/shapes.nc); measured drops as markers with error
+bars when a measurement file is given.
 """
 
 from __future__ import annotations
@@ -14,6 +16,9 @@ from matplotlib import colors
 
 from .. import model
 from . import style
+from .shape_family import draw_family
+
+MEASURED_COLUMNS = ("h0_over_lc", "alpha", "lambda")
 
 STATUS_PAST_LIMIT = 2
 
@@ -24,7 +29,17 @@ def reference_beta(fem: xr.Dataset, h0_ref: float = 1.0) -> tuple[float, float]:
     return float(fem.h0_over_lc.values[k]), float(fem.beta.values[k])
 
 
-def plot(fem: xr.Dataset, plotting: dict):
+def read_measured(path) -> pd.DataFrame:
+    """Measured drops: CSV with columns h0_over_lc, alpha, lambda (optional alpha_err, lambda_err,
+    experiment); '#' starts a comment."""
+    table = pd.read_csv(path, comment="#")
+    missing = [c for c in MEASURED_COLUMNS if c not in table.columns]
+    if missing:
+        raise ValueError(f"{path}: missing columns {missing} (needs {list(MEASURED_COLUMNS)})")
+    return table
+
+
+def plot(fem: xr.Dataset, plotting: dict, shapes: xr.Dataset | None = None, measured: pd.DataFrame | None = None):
     fig, ax = style.figure(plotting, aspect=0.8)
     cmap = style.plt.get_cmap(plotting["colormap"])
     h0 = fem.h0_over_lc.values
@@ -49,9 +64,24 @@ def plot(fem: xr.Dataset, plotting: dict):
     ax.set_xlim(0.0, float(alpha.max()))
     ax.set_xlabel(r"$\alpha = \rho g_\mathrm{eff} h_0 / G$")
     ax.set_ylabel(r"$\lambda = h / h_0$")
+    if measured is not None and len(measured):
+        groups = measured.groupby("experiment", sort=False) if "experiment" in measured else [("measured", measured)]
+        for j, (label, m) in enumerate(groups):
+            ax.errorbar(
+                m["alpha"], m["lambda"], xerr=m.get("alpha_err"), yerr=m.get("lambda_err"), ls="none",
+                marker="osD^v"[j % 5], ms=3.5, mfc="none", mew=0.7, color="0.2", elinewidth=0.5, label=str(label),
+            )
+        ax.scatter(measured["alpha"], measured["lambda"], c=measured["h0_over_lc"], cmap=cmap, norm=norm, s=6, zorder=3)
+    ax.plot([], [], color=cmap(norm(float(h0[len(h0) // 2]))), lw=1.0, label="FEM")
     ax.legend(loc="upper left", frameon=False)
     sm = style.plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, label=r"$h_0/\ell_c$")
+    if shapes is not None:
+        w = float(plotting.get("inset_width", 0.42))
+        inset = ax.inset_axes([0.98 - w, 0.04, w, 0.55 * w])
+        draw_family(inset, shapes, cmap, norm, scale_bar=True)
+        inset.axis("off")
+        inset.set_title("seed drops", fontsize=6.5, pad=1)
     return fig
 
 

@@ -50,6 +50,11 @@ def shape_settings():
     return {k: config["shapes"][k] for k in ("n_profile_points", "rtol")}
 
 
+def lambda_alpha_measured():
+    path = config["figures"]["lambda_alpha"]["measured"]
+    return [path] if path else []
+
+
 def stretching_measured():
     path = config["figures"]["stretching"]["measured"]
     return [path] if path else []
@@ -84,14 +89,14 @@ rule figure_instability:
 rule figure_lambda_alpha:
     input:
         fem=f"{RESULTS}/fem/lambda_alpha.nc",
+        shapes=f"{RESULTS}/shapes/shapes.nc",
+        measured=lambda_alpha_measured(),
     output:
-        pdf=f"{RESULTS}/figures/lambda_alpha.pdf",
-        png=f"{RESULTS}/figures/lambda_alpha.png",
-        data=f"{RESULTS}/figures/lambda_alpha.csv",
+        **figure_outputs("lambda_alpha"),
     log:
         f"{RESULTS}/logs/figure_lambda_alpha.log",
     params:
-        plotting=config["plotting"],
+        plotting=figure_plotting("lambda_alpha"),
     script:
         "../../scripts/figure_lambda_alpha.py"
 

@@ -190,7 +190,7 @@ properties:
   figures:
     type: object
     additionalProperties: false
-    required: [drop_to_hair, stretching]
+    required: [drop_to_hair, stretching, lambda_alpha]
     properties:
       drop_to_hair:
         type: object
@@ -222,6 +222,12 @@ properties:
             items: {type: number, exclusiveMinimum: 0, maximum: 2.1528}
           n_omega: {type: integer, minimum: 2}
           measured: {type: [string, "null"], minLength: 1, description: "CSV with columns drop, omega_rpm, h_mm"}
+      lambda_alpha:
+        type: object
+        additionalProperties: false
+        required: [measured]
+        properties:
+          measured: {type: [string, "null"], minLength: 1, description: "CSV with columns h0_over_lc, alpha, lambda"}
 
   plotting:
     type: object
@@ -267,6 +273,9 @@ properties:
           energy_colormap: {type: string}
       lambda_alpha:
         type: object
+        additionalProperties: false
+        properties:
+          inset_width: {type: number, exclusiveMinimum: 0, maximum: 1}
 
   archive:
     type: object
