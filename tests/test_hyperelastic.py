@@ -172,3 +172,17 @@ def test_dataset_metadata_and_fields():
     # 2W/G (isochoric form) >= 0; the deformed surface starts at the tip, h0 lambda above the film edge
     assert np.nanmin(ds.vertex_two_w.values) > -1e-8
     assert float(ds.surface_z.sel(alpha_saved=2.0)[0]) == pytest.approx(float(ds.tip_height.sel(alpha=2.0)) + float(ds.edge_displacement.sel(alpha=2.0)), abs=1e-8)
+
+
+def test_mesh_convergence_light():
+    """A light version of benchmarks/fem_convergence.py: lambda at alpha = 3 on three nested mesh
+    levels of a coarse mesh agrees to better than 0.02% (the issue asks 0.2% for the default mesh;
+    at this load the differences are already near the Newton tolerance, so no order is read off
+    here: the benchmark script measures it at alpha = 6)."""
+    drop = pendant_drop(1.0, n_points=101)
+    lams = []
+    for f in (1.0, 2.0, 4.0):
+        problem = he.NeoHookeanCell(drop_cell(drop, spec=COARSE.refined(f)))
+        lams.append(he.continuation(problem, he.alpha_grid(3.0, 0.5)).points[-1].stretch)
+    lams = np.array(lams)
+    assert np.max(np.abs(lams - lams[-1])) / lams[-1] < 2e-4
