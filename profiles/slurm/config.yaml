@@ -1,18 +1,24 @@
 # Run the workflow on a SLURM cluster through snakemake-executor-plugin-slurm:
 #   snakemake --workflow-profile profiles/slurm figures
-# (replaces profiles/default). Site settings (account, partition, qos) belong in your own global
-# profile, combined with this one: --profile ~/.config/snakemake/<site> --workflow-profile profiles/slurm
+# (this replaces profiles/default). Site settings: add slurm_account / slurm_partition under
+# default-resources below, or keep them in your own global profile (--profile <site>).
+# Without slurmdbd (no accounting) add `--slurm-status-command squeue`; sacct is the plugin's default.
 executor: slurm
 jobs: 100
 printshellcmds: true
 rerun-triggers: [mtime, params, input, software-env, code]
 latency-wait: 60          # shared file systems can show a job's output late
 retries: 1                # one resubmission covers a node lost mid-job
-# Without slurmdbd (no accounting) use `--slurm-status-command squeue`; sacct is the plugin's default.
 
-# Measured here (benchmarks/RESOURCES.md): every rule but the FEM fits in one core, well under
-# 500 MB and a minute; requests are rounded up so that a slower node does not hit the limits.
+# Measured (benchmarks/slurm_resources.md, benchmarks/rule_resources.py): every rule uses one core,
+# at most ~440 MB (the job's Snakemake process included) and well under a minute on the shipped
+# config; requests are 2-3x the peak memory and >= 10x the time, so slower nodes stay inside.
 default-resources:
   runtime: 10             # minutes
   mem_mb: 1000
   cpus_per_task: 1
+set-resources:
+  fem:                    # one job per drop shape: 4-10 CPU s and 395 MB at the default mesh;
+    runtime: 30           # time and memory grow about in proportion to the dofs (finer fem.mesh)
+    mem_mb: 1000
+# cpus_per_task of fem follows its threads: (config fem.threads, 1 by default: 2 threads did not help).
