@@ -2,28 +2,27 @@
 
 
 def fem_keys():
-    """One key per drop of the shape family: h<h0/l_c> per configured height, 'limit' for the fold."""
-    keys = [f"h{float(v):g}" for v in sorted(set(float(v) for v in config["shapes"]["h0_over_lc"]))]
-    if config["shapes"]["include_stability_limit"]:
-        keys.append("limit")
-    return keys
+    """One job key per drop of the shape family (rtgel.hyperelastic.shape_keys)."""
+    from rtgel.hyperelastic import shape_keys
+
+    return shape_keys(config["shapes"])
 
 
 rule fem:
-    wildcard_constraints:
-        key="h[0-9.e+-]+|limit",
     input:
         shapes=f"{RESULTS}/shapes/shapes.nc",
     output:
         f"{RESULTS}/fem/curves/{{key}}.nc",
     log:
         f"{RESULTS}/logs/fem/{{key}}.log",
-    params:
-        fem=config["fem"],
+    wildcard_constraints:
+        key="h[0-9.e+-]+|limit",
     threads: config["fem"]["threads"]
     resources:
         mem_mb=1000,
         runtime=30,
+    params:
+        fem=config["fem"],
     script:
         "../../scripts/fem_curve.py"
 
