@@ -186,3 +186,17 @@ def test_mesh_convergence_light():
         lams.append(he.continuation(problem, he.alpha_grid(3.0, 0.5)).points[-1].stretch)
     lams = np.array(lams)
     assert np.max(np.abs(lams - lams[-1])) / lams[-1] < 2e-4
+
+
+def test_tip_controlled_continuation_lands_on_the_load_controlled_curve():
+    """Forcing the switch to tip-displacement control (a tiny switch_slope) must give the same
+    lambda at every requested alpha as pure load control: the crossings are solved exactly."""
+    drop = pendant_drop(1.0, n_points=101)
+    alphas = he.alpha_grid(3.0, 0.5)
+    ref = he.continuation(he.NeoHookeanCell(drop_cell(drop, spec=COARSE)), alphas)
+    tip = he.continuation(
+        he.NeoHookeanCell(drop_cell(drop, spec=COARSE)), alphas, he.ContinuationSettings(switch_slope=0.01, max_tip_step=0.02)
+    )
+    assert tip.tip_steps > 0
+    assert all(tip.array("status") == he.STATUS_CONVERGED)
+    assert np.allclose(tip.array("stretch"), ref.array("stretch"), atol=1e-8)
