@@ -14,6 +14,7 @@ import subprocess
 import tarfile
 import sys
 import textwrap
+from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 import yaml
@@ -45,11 +46,23 @@ def dry_run(workdir, config, *targets: str) -> dict[str, int]:
 
 
 @pytest.fixture(scope="module")
-def full_run(tmp_path_factory):
-    """One full run of the tiny config (figures, datasets, archive), shared by the tests below."""
-    workdir = tmp_path_factory.mktemp("full")
-    run_snakemake(workdir, tiny_config(), *TARGETS)
-    return workdir
+def clean_runs(tmp_path_factory):
+    """Two clean runs of the tiny config, side by side (they share the cores where the DAG is serial).
+
+    The first is a full run (figures, datasets, archive) that the tests below start from; the second
+    makes the datasets and the archive only, to be compared byte for byte with the first.
+    """
+    first, second = tmp_path_factory.mktemp("full"), tmp_path_factory.mktemp("again")
+    with ThreadPoolExecutor(2) as pool:
+        jobs = [pool.submit(run_snakemake, first, tiny_config(), *TARGETS), pool.submit(run_snakemake, second, tiny_config(), "archive")]
+        for job in jobs:
+            job.result()
+    return first, second
+
+
+@pytest.fixture(scope="module")
+def full_run(clean_runs):
+    return clean_runs[0]
 
 
 def result_files(workdir) -> dict[str, bytes]:
@@ -101,17 +114,17 @@ def explain(a, b, paths) -> str:
     return "variables that differ: " + ", ".join(f"{r.dataset}:{r.variable}" for r in rows if not r.ok)
 
 
-def test_two_clean_runs_give_identical_datasets_and_archives(full_run, tmp_path):
-    run_snakemake(tmp_path, tiny_config(), "archive")  # every dataset, no figures
-    first, second = result_files(full_run), result_files(tmp_path)
+def test_two_clean_runs_give_identical_datasets_and_archives(clean_runs):
+    full_run, again = clean_runs
+    first, second = result_files(full_run), result_files(again)
     datasets = [k for k in first if is_dataset_path(k)]
     archives = [k for k in first if k.startswith("archive/")]
     assert sorted(datasets + archives) == sorted(second)
     assert "shapes/shapes.nc" in datasets and archives
     differ = [k for k in datasets + archives if first[k] != second[k]]
-    assert not differ, f"not byte-identical between two clean runs: {differ}; {explain(full_run, tmp_path, differ)}"
+    assert not differ, f"not byte-identical between two clean runs: {differ}; {explain(full_run, again, differ)}"
     for k in archives:
-        assert verify_archive(tmp_path / "results" / k).ok
+        assert verify_archive(again / "results" / k).ok
 
 
 def test_snakemake_archive_verifies_and_compare_reference_reports(full_run, tmp_path):
