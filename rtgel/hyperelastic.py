@@ -706,8 +706,6 @@ def solve_drop(
     alphas = np.asarray(alphas, float)
     save_alphas = np.array(sorted(float(a) for a in save_alphas if np.any(np.isclose(alphas, a, atol=1e-12))))
     save_alphas = np.array([alphas[np.argmin(abs(alphas - a))] for a in save_alphas])
-    t0 = time.perf_counter()
-    c0 = time.process_time()
     with ng.TaskManager():
         cell = cellmod.build_cell(r, z, film_height, radius, spec)
         problem = NeoHookeanCell(cell, newton)
@@ -723,13 +721,11 @@ def solve_drop(
             vert[:, k] = pb.fields(vr, vz)
 
         curve = continuation(problem, alphas, settings, save_alphas, on_save)
-    total = time.perf_counter() - t0
-    ds = curve_dataset(curve, cell, problem, save_alphas, (sr, sz, surf), (vr, vz, tris, vert), total, spec, settings, newton)
-    ds["cpu_time"] = ((), time.process_time() - c0, {"units": "s", "long_name": "CPU time of mesh, setup and continuation (all threads)"})
-    return ds
+    # No timings in the dataset: identical inputs must give identical files (the job log has them).
+    return curve_dataset(curve, cell, problem, save_alphas, (sr, sz, surf), (vr, vz, tris, vert), spec, settings, newton)
 
 
-def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, total_time, spec, settings, newton):
+def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, settings, newton):
     """The xarray Dataset of one drop's curve (see solve_drop); lengths in l_c, stresses in G."""
     import xarray as xr
 
@@ -765,7 +761,6 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, total_ti
             "triangles": (("triangle", "corner"), tris.astype(np.int32), {"units": one, "long_name": "mesh triangles as vertex indices (-1: padding)"}),
             "max_alpha_reached": ((), curve.max_alpha_reached, {"units": one, "long_name": "largest requested alpha solved"}),
             "limit_alpha": ((), curve.limit_alpha, {"units": one, "long_name": "alpha at the first load maximum passed (NaN: none)"}),
-            "wall_time": ((), total_time, {"units": "s", "long_name": "wall time of mesh, setup and continuation"}),
             "factorisations_total": ((), curve.factorisations, {"units": one, "long_name": "Jacobian factorisations over the whole continuation"}),
             "n_elements": ((), cell.mesh.ne, {"units": one, "long_name": "mesh triangles"}),
             "n_dofs": ((), problem.fes.ndof, {"units": one, "long_name": "degrees of freedom (displacement and pressure)"}),

@@ -1,6 +1,7 @@
 """Rule fem: lambda(alpha) of one seed drop by the axisymmetric neo-Hookean FEM (paper Figs. 2-3)."""
 
 import logging
+import time
 
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.hyperelastic import alpha_grid, settings_from_config, select_shape, solve_drop
@@ -10,6 +11,7 @@ cfg = snakemake.params.fem
 key = snakemake.wildcards.key
 r, z, h0, beta = select_shape(read_dataset(snakemake.input.shapes), key)
 spec, newton, continuation = settings_from_config(cfg)
+wall0, cpu0 = time.perf_counter(), time.process_time()
 ds = solve_drop(
     r,
     z,
@@ -22,11 +24,13 @@ ds = solve_drop(
     cfg["cell_radius"],
     threads=snakemake.threads,
 )
+wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
 ds.attrs["shape_key"] = key
 ds.attrs["beta"] = beta
 logging.info(
-    "%s: h0/l_c = %.6g, %s; max alpha reached %g, limit alpha %s, %d factorisations, %.2f s, %d elements",
+    "%s: h0/l_c = %.6g, %s; max alpha reached %g, limit alpha %s, %d factorisations, %d elements; "
+    "%.2f s wall, %.2f s CPU",
     key, h0, ds.attrs["message"], float(ds.max_alpha_reached), float(ds.limit_alpha),
-    int(ds.factorisations_total), float(ds.wall_time), int(ds.n_elements),
+    int(ds.factorisations_total), int(ds.n_elements), wall, cpu,
 )
 write_dataset(ds, snakemake.output[0], rule="fem", params={"fem": cfg, "key": key})
