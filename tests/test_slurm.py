@@ -55,8 +55,13 @@ def slurm_cluster(tmp_path_factory):
     reason = _why_no_cluster()
     if reason:
         pytest.skip(reason)
-    if shutil.which("sinfo") and subprocess.run(["sinfo"], capture_output=True).returncode == 0:
-        pytest.skip("a SLURM controller is already answering here; not starting a second one next to it")
+    if Path("/etc/slurm/slurm.conf").exists() and shutil.which("sinfo"):
+        try:
+            answering = subprocess.run(["sinfo"], capture_output=True, timeout=15).returncode == 0
+        except subprocess.TimeoutExpired:
+            answering = False
+        if answering:
+            pytest.skip("a SLURM controller is already answering here; not starting a second one next to it")
     inst = _sh("install")
     if inst.returncode != 0:
         pytest.skip(f"could not install the SLURM packages:\n{inst.stderr[-2000:]}")
@@ -143,11 +148,13 @@ def test_workflow_on_slurm_equals_local_run(slurm_cluster, tmp_path, tiny):
         info = _scontrol(jobid)
         assert info.get("JobState") == "COMPLETED", (jobid, info)
         rule = info["Comment"].removeprefix("rule_").split("_wildcards_")[0]
-        assert Path(logfile).is_file() and Path(logfile).parent.name.startswith(f"rule_{rule}")
+        assert Path(logfile).is_file() and f"rule_{rule}" in Path(logfile).parts, (logfile, rule)
         assert Path(info["WorkDir"]) == slurm_dir
         assert int(info["MinMemoryNode"].rstrip("M")) <= NODE_MEM_MB
         ran_rules.add(rule)
-    assert {"shapes", "instability"} <= ran_rules, ran_rules
+    remote_jobs = re.findall(r"^rule (\w+):$", log, re.M)  # local rules print "localrule"
+    assert len(submitted) == len(remote_jobs) and ran_rules == set(remote_jobs), (ran_rules, remote_jobs)
+    assert {"shapes", "instability"} | ({"fem"} if "fem" in tiny else set()) <= ran_rules, ran_rules
     assert (slurm_dir / ".snakemake" / "slurm_logs").is_dir()
 
     # The same config run locally gives the same data.
@@ -157,9 +164,12 @@ def test_workflow_on_slurm_equals_local_run(slurm_cluster, tmp_path, tiny):
     for rel in local:
         with xr.open_dataset(local_dir / "results" / rel) as a, xr.open_dataset(slurm_dir / "results" / rel) as b:
             assert set(a.data_vars) == set(b.data_vars), rel
+            # the run's own timings (wall_time, cpu_time in s) differ between any two runs
+            timings = [v for v in a.data_vars if v.endswith("_time") and a[v].attrs.get("units") == "s"]
+            a, b = a.drop_vars(timings), b.drop_vars(timings)
             # same code on the same machine; the tolerance only admits thread-order rounding in FEM sums
             xr.testing.assert_allclose(a, b, rtol=1e-9, atol=0)
     for rel in sorted(p.relative_to(local_dir / "results") for p in (local_dir / "results").rglob("*.csv")):
-        pd.testing.assert_frame_equal(
-            pd.read_csv(local_dir / "results" / rel), pd.read_csv(slurm_dir / "results" / rel), rtol=1e-9, obj=str(rel)
-        )
+        a, b = (pd.read_csv(d / "results" / rel) for d in (local_dir, slurm_dir))
+        timings = [c for c in a.columns if c in ("wall_time", "cpu_time", "wall_time_s", "cpu_time_s")]
+        pd.testing.assert_frame_equal(a.drop(columns=timings), b.drop(columns=timings), rtol=1e-9, obj=str(rel))

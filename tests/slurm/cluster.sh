@@ -40,6 +40,7 @@ write_conf() {
         cp -p "$CONF" "$dir/slurm.conf.saved"
     fi
     mkdir -p /etc/slurm
+    # MinJobAge: completed jobs stay visible to scontrol for an hour (the test checks them after the run).
     cat >"$CONF" <<EOF
 $MARK (written by tests/slurm/cluster.sh; state under $dir)
 ClusterName=rtgel
@@ -57,7 +58,7 @@ AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
 JobCompType=jobcomp/none
 ReturnToService=2
-MinJobAge=300
+MinJobAge=3600
 SlurmctldPort=6817
 SlurmdPort=6818
 StateSaveLocation=$dir/state
