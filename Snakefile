@@ -1,5 +1,6 @@
 # rtgel: elastic amplification of the Rayleigh-Taylor instability in solidifying melts.
-# `snakemake figures` (the default target) renders every figure from scratch.
+# `snakemake figures` (the default target) renders every figure from scratch, with the table of
+# fitted numbers; `snakemake all` adds the instability table and the archive of the run's datasets.
 
 from snakemake.utils import min_version, validate
 
@@ -24,9 +25,11 @@ rule figures:
     default_target: True
     input:
         figure_targets(),
+        rules.fit_summary.output,
 
 
 rule all:
     input:
         rules.figures.input,
         rules.instability.output,
+        rules.archive.output,

@@ -1,13 +1,6 @@
 # Finite elements (paper Figs. 2-3): one job per seed drop, then one dataset of the family.
 
 
-def fem_keys():
-    """One job key per drop of the shape family (rtgel.hyperelastic.shape_keys)."""
-    from rtgel.hyperelastic import shape_keys
-
-    return shape_keys(config["shapes"])
-
-
 rule fem:
     input:
         shapes=f"{RESULTS}/shapes/shapes.nc",

@@ -12,53 +12,6 @@ FIGURES = [
 if config["fit"]["use_fem"]:
     FIGURES.append("fem_vs_model")
 
-REPORT = "../report"
-
-
-def figure_plotting(name):
-    """The shared plotting keys plus the figure's own subsection (so only that figure reruns)."""
-    shared = {k: v for k, v in config["plotting"].items() if not isinstance(v, dict)}
-    return {**shared, **config["plotting"].get(name, {})}
-
-
-def figure_outputs(name):
-    """PDF, PNG (in the report, with its caption) and the figure's data table."""
-    return {
-        "pdf": f"{RESULTS}/figures/{name}.pdf",
-        "png": report(
-            f"{RESULTS}/figures/{name}.png",
-            caption=f"{REPORT}/{name}.rst",
-            category="Figures",
-        ),
-        "data": f"{RESULTS}/figures/{name}.csv",
-    }
-
-
-def initial_drop_set():
-    """The drop set of Fig. 4A: the one the fits use (synthetic_initial if they use the paper's values)."""
-    name = config["fit"]["initial"]
-    return "synthetic_initial" if name == "paper" else name
-
-
-def fem_settings():
-    """The FEM stage's mesh and solver settings (not its alpha grid, which these runs do not use)."""
-    keys = ("film_height", "cell_radius", "mesh", "newton", "continuation")
-    return {k: config["fem"][k] for k in keys}
-
-
-def shape_settings():
-    return {k: config["shapes"][k] for k in ("n_profile_points", "rtol")}
-
-
-def lambda_alpha_measured():
-    path = config["figures"]["lambda_alpha"]["measured"]
-    return [path] if path else []
-
-
-def stretching_measured():
-    path = config["figures"]["stretching"]["measured"]
-    return [path] if path else []
-
 
 rule figure_shape_family:
     input:
