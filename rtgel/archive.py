@@ -29,13 +29,12 @@ import subprocess
 import sys
 import tarfile
 from dataclasses import dataclass, field
-from importlib import metadata
 from pathlib import Path, PurePosixPath
 
 import numpy as np
 
 from . import __version__
-from .datasets import atomic_path
+from .datasets import atomic_path, package_versions
 
 #: Version tag of the archive layout, checked by `verify`.
 ARCHIVE_FORMAT = "rtgel-archive/1"
@@ -109,13 +108,7 @@ def git_info(repo=None) -> dict:
 
 def software_versions() -> dict[str, str]:
     """Python, the platform, rtgel and the packages of MANIFEST_PACKAGES ('not installed' if absent)."""
-    versions = {"python": platform.python_version(), "platform": platform.platform(), "rtgel": __version__}
-    for name in MANIFEST_PACKAGES:
-        try:
-            versions[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            versions[name] = "not installed"
-    return versions
+    return {"platform": platform.platform(), **package_versions(MANIFEST_PACKAGES)}
 
 
 def _plain(value):
