@@ -113,6 +113,14 @@ fem:
     refine_tip: 0.5                  # element size at the tip, relative to the drop's
     refine_root: 1.0                 # element size at the root (axis on the bonded base), relative to the drop's
     order: 2                         # displacement order (pressure order - 1), geometry curving order
+    # root zone r <= root_zone_r h0, z <= root_zone_z h0 (the hair's root above the bonded film, where the
+    # strain concentrates at large alpha): elements of refine_root_zone times the drop's size (>= root_zone_hmin).
+    # Off (0) by default: 0.8 / 0.3 / 0.25 brings h0 = 1 at alpha = 12 from 1.9% to 0.4% of the extrapolated
+    # lambda, but its continuation then stops near alpha = 13.6 instead of 20 (see rtgel.cell).
+    root_zone_r: 0.0
+    root_zone_z: 0.0
+    refine_root_zone: 1.0
+    root_zone_hmin: 0.0
   alpha_max: 20.0                    # requested alphas 0, alpha_step, ..., alpha_max
   alpha_step: 0.25
   save_alpha: [2.0, 4.0, 6.0, 8.0, 10.0, 12.0]   # alphas at which the deformed mesh and 2W/G are saved

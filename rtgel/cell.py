@@ -50,6 +50,14 @@ class MeshSpec:
     refine_tip: float = 0.5
     refine_root: float = 1.0
     order: int = 2
+    #: the root zone, r <= root_zone_r * h0 and z <= root_zone_z * h0 above the bonded base (the
+    #: hair's root, where the stretched drop's weight passes into the film and the strain
+    #: concentrates at large alpha), gets elements of refine_root_zone times the drop's size,
+    #: but never below root_zone_hmin (l_c); root_zone_r = 0 switches it off
+    root_zone_r: float = 0.0
+    root_zone_z: float = 0.0
+    refine_root_zone: float = 1.0
+    root_zone_hmin: float = 0.0
 
     def refined(self, factor: float) -> "MeshSpec":
         """The same spec with every element size divided by `factor` (for convergence studies)."""
@@ -57,6 +65,7 @@ class MeshSpec:
         d["maxh_rel"] /= factor
         d["maxh_max"] /= factor
         d["maxh_min"] /= factor
+        d["root_zone_hmin"] /= factor
         d["film_layers"] = max(1, int(round(self.film_layers * factor)))
         return MeshSpec(**d)
 
@@ -141,13 +150,37 @@ def cell_geometry(r, z, film_height=FILM_HEIGHT, radius=CELL_RADIUS, spec: MeshS
     return OCCGeometry(face, dim=2), h_drop
 
 
+def root_zone_size(h0, film_height, spec: MeshSpec):
+    """(r_max, z_max, h) of the root zone's size restriction, or None when it is off."""
+    if spec.root_zone_r <= 0 or spec.root_zone_z <= 0 or spec.refine_root_zone >= 1:
+        return None
+    h_drop = min(spec.maxh_max, max(spec.maxh_min, spec.maxh_rel * h0))
+    h = max(spec.refine_root_zone * h_drop, spec.root_zone_hmin)
+    return spec.root_zone_r * h0, spec.root_zone_z * h0, h
+
+
+def meshing_parameters(h0, film_height, h_drop, spec: MeshSpec, grading=0.3):
+    """Netgen meshing parameters: global size h_drop, and the root zone's local size."""
+    from netgen.meshing import MeshingParameters
+
+    mp = MeshingParameters(maxh=h_drop, grading=grading)
+    zone = root_zone_size(h0, film_height, spec)
+    if zone is not None:
+        r_max, z_max, h = zone
+        # a grid of point restrictions at spacing h covers the rectangle (the grading extends it)
+        for r in np.linspace(0.0, r_max, max(2, int(np.ceil(r_max / h)) + 1)):
+            for z in np.linspace(-film_height, z_max, max(2, int(np.ceil((z_max + film_height) / h)) + 1)):
+                mp.RestrictH(float(r), float(z), 0.0, float(h))
+    return mp
+
+
 def build_cell(r, z, film_height=FILM_HEIGHT, radius=CELL_RADIUS, spec: MeshSpec | None = None) -> Cell:
     """Mesh the unit cell of a drop profile (r, z tip to foot, l_c) with curved elements."""
     import ngsolve
 
     spec = spec or MeshSpec()
     geo, h_drop = cell_geometry(r, z, film_height, radius, spec)
-    mesh = ngsolve.Mesh(geo.GenerateMesh(maxh=h_drop, grading=0.3))
+    mesh = ngsolve.Mesh(geo.GenerateMesh(meshing_parameters(float(z[0]), film_height, h_drop, spec)))
     mesh.Curve(spec.order)
     missing = {"base", "axis", "outer", "surface"} - set(mesh.GetBoundaries())
     if missing:

@@ -325,6 +325,30 @@ class NeoHookeanCell:
             res = new
         return False, it, res
 
+    def excess_negative_eigenvalues(self) -> int:
+        """Negative eigenvalues of the tangent (Jacobian) K at the state, minus the free pressure dofs.
+
+        On a stable equilibrium the saddle-point tangent has exactly one negative eigenvalue per
+        free pressure dof (the Hessian constrained to det F = 1 is positive definite: Sylvester's
+        law of inertia for the bordered matrix), so this is 0; it is positive once the
+        equilibrium has lost stability (a bifurcation or a load maximum passed). The inertia comes
+        from a dense symmetric LDL^T (Bunch-Kaufman, scipy.linalg.ldl): a diagnostic for a
+        failed continuation, seconds on the default meshes, not for every step.
+        """
+        import scipy.sparse as sp
+        from scipy.linalg import ldl
+
+        self.form.AssembleLinearization(self.gf.vec)
+        self._stale = True  # the matrix changed under the factorisation: refresh it next time
+        val, col, ind = self.form.mat.CSR()
+        n = self.fes.ndof
+        K = sp.csr_matrix((np.asarray(val), np.asarray(col), np.asarray(ind)), shape=(n, n))
+        free = self._free_mask
+        Kf = K[free][:, free].toarray()
+        _, d, _ = ldl(0.5 * (Kf + Kf.T), lower=True)
+        negative = int(np.sum(np.linalg.eigvalsh(d) < 0)) if d.shape[0] < 2 else _block_negatives(d)
+        return negative - int(np.sum(free[-self.fes.components[1].ndof:]))
+
     def tangent(self, out) -> None:
         """d(state)/d(load) from the last factorisation (K du = f), for the predictor."""
         if self._inv is None or self._stale:
@@ -387,6 +411,19 @@ class NeoHookeanCell:
         return pts[:, 0], pts[:, 1], tris
 
 
+def _block_negatives(d) -> int:
+    """Negative eigenvalues of the block-diagonal D (1x1 and 2x2 blocks) of an LDL^T factorisation."""
+    n, i, count = d.shape[0], 0, 0
+    while i < n:
+        if i + 1 < n and d[i + 1, i] != 0.0:
+            count += int(np.sum(np.linalg.eigvalsh(d[i:i + 2, i:i + 2]) < 0))
+            i += 2
+        else:
+            count += int(d[i, i] < 0)
+            i += 1
+    return count
+
+
 @dataclass
 class CurvePoint:
     """The solution at one requested alpha (NaN and status not_reached where it was not solved)."""
@@ -415,6 +452,8 @@ class Curve:
     points: list
     max_alpha_reached: float = float("nan")
     limit_alpha: float = float("nan")
+    #: the continuation stopped at a loss of stability (tangent with an extra negative eigenvalue)
+    stability_lost: bool = False
     steps: int = 0
     failed_steps: int = 0
     tip_steps: int = 0
@@ -631,6 +670,12 @@ def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings
         if d_alpha > s.max_step:
             dtip *= s.max_step / d_alpha
 
+    if message.startswith("stopped: tip-controlled continuation failed") and problem.excess_negative_eigenvalues() > 0:
+        # Newton stagnates because the path runs into a loss of stability, not a solver weakness
+        curve.stability_lost = True
+        message = (f"stopped: the equilibrium lost stability beyond alpha = {alpha:.6g}, lambda = {lam:.6g} (the "
+                   "tangent stiffness has an extra negative eigenvalue: a bifurcation while the load still rises, "
+                   "located at the hair's root above the bonded film, where the hydrostatic tension is largest)")
     curve.message = message or "all requested alphas reached"
     curve.steps, curve.failed_steps, curve.tip_steps = steps, failed, tip_steps
     curve.limit_alpha = path.limit_alpha
@@ -761,6 +806,7 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
             "triangles": (("triangle", "corner"), tris.astype(np.int32), {"units": one, "long_name": "mesh triangles as vertex indices (-1: padding)"}),
             "max_alpha_reached": ((), curve.max_alpha_reached, {"units": one, "long_name": "largest requested alpha solved"}),
             "limit_alpha": ((), curve.limit_alpha, {"units": one, "long_name": "alpha at the first load maximum passed (NaN: none)"}),
+            "stability_lost": ((), np.int8(curve.stability_lost), {"units": one, "long_name": "1 if the continuation stopped where the equilibrium lost stability (tangent stiffness with an extra negative eigenvalue) beyond max_alpha_reached"}),
             "factorisations_total": ((), curve.factorisations, {"units": one, "long_name": "Jacobian factorisations over the whole continuation"}),
             "n_elements": ((), cell.mesh.ne, {"units": one, "long_name": "mesh triangles"}),
             "n_dofs": ((), problem.fes.ndof, {"units": one, "long_name": "degrees of freedom (displacement and pressure)"}),

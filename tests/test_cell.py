@@ -65,3 +65,24 @@ def test_cylinder_cell():
     cell = cylinder_cell(0.1, 2.0, maxh=0.05)
     assert set(cell.mesh.GetBoundaries()) == {"base", "axis", "surface"}
     assert ng.Integrate(ng.x * ng.dx, cell.mesh) == pytest.approx(0.1**2 / 2 * 2.0, rel=1e-12)
+
+
+def test_root_zone_refines_only_the_root(drop):
+    """The root-zone size field adds elements inside r <= root_zone_r h0, z <= root_zone_z h0 and
+    leaves the geometry alone: the cell volume still matches the independent ODE integration
+    (rtgel.pendant) plus the film cylinder, as in test_cell_volume_matches_the_shape_integration."""
+    import dataclasses
+
+    zoned = dataclasses.replace(COARSE, root_zone_r=0.8, root_zone_z=0.3, refine_root_zone=0.25)
+    plain, fine = drop_cell(drop, spec=COARSE).mesh, drop_cell(drop, spec=zoned).mesh
+
+    def count_inside(mesh):
+        n = 0
+        for el in mesh.Elements(ng.VOL):
+            c = np.mean([mesh.vertices[v.nr].point for v in el.vertices], axis=0)
+            n += c[0] <= 0.8 * drop.h0 and c[1] <= 0.3 * drop.h0
+        return n
+
+    assert count_inside(fine) > 1.5 * count_inside(plain)
+    volume = 2 * np.pi * ng.Integrate(ng.x * ng.dx, fine)
+    assert volume == pytest.approx(drop.volume + np.pi * CELL_RADIUS**2 * FILM_HEIGHT, rel=2e-5)

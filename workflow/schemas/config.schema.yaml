@@ -154,6 +154,10 @@ properties:
           refine_tip: {type: number, exclusiveMinimum: 0, maximum: 1}
           refine_root: {type: number, exclusiveMinimum: 0, maximum: 1}
           order: {type: integer, minimum: 2, maximum: 5}
+          root_zone_r: {type: number, minimum: 0}
+          root_zone_z: {type: number, minimum: 0}
+          refine_root_zone: {type: number, exclusiveMinimum: 0, maximum: 1}
+          root_zone_hmin: {type: number, minimum: 0}
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
       save_alpha:
