@@ -631,6 +631,14 @@ def _support_bounds(y, transform, cut, bounds):
     return lo, hi, float(a_min)
 
 
+def _ks_test(y, alpha_tilde, mu, sigma, cut, transform):
+    """KS statistic and p-value of the hairs against the fitted Eq. 4 distribution (optimistic:
+    the parameters were fitted to the same hairs)."""
+    dist = HairDistribution(alpha_tilde, mu=mu, sigma=sigma, cut=cut, transform=transform)
+    t = sps.kstest(y, dist.cdf)
+    return float(t.statistic), float(t.pvalue)
+
+
 def fit_alpha_tilde(
     y,
     beta=model.PAPER_BETA,
@@ -673,11 +681,7 @@ def fit_alpha_tilde(
         return edge_information_ratio(y, a_hat, a_min, transform, mu, sigma, cut, ll, True)
 
     r = _interval_1d(ll, a_min, lo, hi, level, edge_stats)
-    ks_stat = ks_p = nan
-    if ks:
-        dist = HairDistribution(r["alpha_tilde"], mu=mu, sigma=sigma, cut=cut, transform=transform)
-        t = sps.kstest(y, dist.cdf)
-        ks_stat, ks_p = float(t.statistic), float(t.pvalue)
+    ks_stat, ks_p = _ks_test(y, r["alpha_tilde"], mu, sigma, cut, transform) if ks else (nan, nan)
     return AlphaTildeFit(
         n=y.size, level=level, aic=2.0 - 2.0 * r["loglik"], alpha_tilde_min=a_min, ks_statistic=ks_stat, ks_pvalue=ks_p,
         transform=transform.describe(), mu=mu, sigma=sigma, cut=cut, method="fixed", loglik_hairs=r["loglik"], **r,
@@ -866,11 +870,7 @@ def fit_alpha_tilde_joint(
     except (np.linalg.LinAlgError, TypeError):
         mu_se = s_se = nan
     _, l_drops, l_hairs = J.loglike(r["alpha_tilde"], mu, s)
-    ks_stat = ks_p = nan
-    if ks:
-        dist = HairDistribution(r["alpha_tilde"], mu=mu, sigma=s, cut=cut, transform=transform)
-        t = sps.kstest(y, dist.cdf)
-        ks_stat, ks_p = float(t.statistic), float(t.pvalue)
+    ks_stat, ks_p = _ks_test(y, r["alpha_tilde"], mu, s, cut, transform) if ks else (nan, nan)
     return AlphaTildeFit(
         n=y.size, level=level, aic=6.0 - 2.0 * r["loglik"], alpha_tilde_min=a_min, ks_statistic=ks_stat, ks_pvalue=ks_p,
         transform=transform.describe(), mu=float(mu), sigma=float(s), cut=cut, method="joint", mu_se=mu_se, sigma_se=s_se,
