@@ -1,7 +1,6 @@
 """Rule archive: the run's datasets, the resolved config and a manifest as one reproducible .tar.gz."""
 
 import json
-import sys
 from pathlib import Path
 
 from rtgel.archive import write_archive

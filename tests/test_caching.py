@@ -7,7 +7,6 @@ archives; a job killed while writing leaves nothing that looks complete, and the
 
 from __future__ import annotations
 
-import copy
 import re
 import shutil
 import subprocess
