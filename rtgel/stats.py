@@ -138,6 +138,14 @@ def _check_heights(x, name="heights"):
     return x
 
 
+def _check_drops(x, cut):
+    """Drop heights h0/l_c checked like any heights, and none above the cut (those drip)."""
+    x = _check_heights(x, "drop heights")
+    if cut is not None and np.any(x > cut * (1 + _EDGE_RTOL)):
+        raise ValueError(f"{int(np.sum(x > cut))} drop heights exceed the cut {cut} (drops above the stability limit drip)")
+    return x
+
+
 def fit_initial(x, cut=DEFAULT_CUT) -> LogNormalFit:
     """Maximum-likelihood LN(mu, sigma) of drop heights x = h0/l_c, honouring the cut at the stability limit.
 
@@ -145,9 +153,7 @@ def fit_initial(x, cut=DEFAULT_CUT) -> LogNormalFit:
     truncated likelihood sum log LN(x_i) - n log Phi((log cut - mu)/sigma) is maximised over (mu, log sigma),
     starting from the uncut estimates (which the missing tail biases low).
     """
-    x = _check_heights(x, "drop heights")
-    if cut is not None and np.any(x > cut * (1 + _EDGE_RTOL)):
-        raise ValueError(f"{int(np.sum(x > cut))} drop heights exceed the cut {cut} (drops above the stability limit drip)")
+    x = _check_drops(x, cut)
     lx = np.log(x)
     n = x.size
     mu0, s0 = float(lx.mean()), float(lx.std())
@@ -202,8 +208,8 @@ class Eq3Transform:
     def forward(self, x, alpha_tilde):
         return model.hair_height(x, alpha_tilde, self.beta)
 
-    def inverse(self, y, alpha_tilde):
-        """(x, dx/dy) for hair heights y."""
+    def inverse(self, y, alpha_tilde, cut=None):
+        """(x, dx/dy) for hair heights y (closed form everywhere, so `cut` plays no part)."""
         x = model.drop_height(y, alpha_tilde, self.beta)
         return x, model.ddrop_height_dy(y, alpha_tilde, self.beta, x=x)
 
@@ -261,7 +267,6 @@ class SurfaceTransform:
             # beta of Eq. 3 matching this curve's last point, used by the eq3 continuation
             self._beta_tail.append(float(model.alpha_for_stretch(l[-1], 1.0) / a[-1]) if a[-1] > 0 else model.PAPER_BETA)
         self.alpha_max = np.array(self.alpha_max)
-        self.x_grid = np.geomspace(x_min, 1.0, n_grid // 3)
         self._n_grid = n_grid
         self._x_min = x_min
         self._cache = {}
@@ -379,16 +384,11 @@ class HairDistribution:
             return 0.0, np.inf
         return 0.0, float(self.transform.forward(np.array([self.cut]), self.alpha_tilde)[0])
 
-    def _inverse(self, y):
-        if isinstance(self.transform, SurfaceTransform):
-            return self.transform.inverse(y, self.alpha_tilde, self.cut)
-        return self.transform.inverse(y, self.alpha_tilde)
-
     def logpdf(self, y):
         y = np.asarray(y, dtype=float)
         pos = y > 0
         ys = np.where(pos, y, 1.0)
-        x, dxdy = self._inverse(ys)
+        x, dxdy = self.transform.inverse(ys, self.alpha_tilde, self.cut)
         with np.errstate(divide="ignore", invalid="ignore"):
             out = self.initial.logpdf(x) + np.log(dxdy)
         out = np.where(pos & np.isfinite(out), out, -np.inf)
@@ -399,7 +399,7 @@ class HairDistribution:
 
     def cdf(self, y):
         y = np.asarray(y, dtype=float)
-        x, _ = self._inverse(np.where(y > 0, y, 1.0))
+        x, _ = self.transform.inverse(np.where(y > 0, y, 1.0), self.alpha_tilde, self.cut)
         out = np.where(y > 0, self.initial.cdf(x), 0.0)
         return out[()] if out.ndim == 0 else out
 
@@ -419,10 +419,7 @@ class HairDistribution:
 
 def hair_loglike(y, alpha_tilde, transform, mu, sigma, cut=DEFAULT_CUT):
     """Log-likelihood of hair heights y for one alpha~ (Eq. 4, with the Jacobian and the cut); fast path."""
-    if isinstance(transform, SurfaceTransform):
-        x, dxdy = transform.inverse(y, alpha_tilde, cut)
-    else:
-        x, dxdy = transform.inverse(y, alpha_tilde)
+    x, dxdy = transform.inverse(y, alpha_tilde, cut)
     if not np.all(np.isfinite(x)) or np.any(dxdy <= 0):
         return -np.inf
     if cut is not None and np.max(x) > cut * (1 + _EDGE_RTOL):
@@ -769,9 +766,7 @@ class JointLikelihood:
 
     def __init__(self, y, drops, transform, cut=DEFAULT_CUT, mu0=None, sigma0=None):
         self.y = _check_heights(y, "hair heights")
-        x0 = _check_heights(drops, "drop heights")
-        if cut is not None and np.any(x0 > cut * (1 + _EDGE_RTOL)):
-            raise ValueError(f"{int(np.sum(x0 > cut))} drop heights exceed the cut {cut} (drops above the stability limit drip)")
+        x0 = _check_drops(drops, cut)
         self.transform, self.cut = transform, cut
         lx0 = np.log(x0)
         self.n_drops = x0.size
@@ -785,15 +780,10 @@ class JointLikelihood:
         self._warm = self._start
         self.evaluations = 0
 
-    def _inverse(self, a):
-        if isinstance(self.transform, SurfaceTransform):
-            return self.transform.inverse(self.y, a, self.cut)
-        return self.transform.inverse(self.y, a)
-
     def profile_point(self, a):
         """(ell_p(alpha~), mu_hat(alpha~), sigma_hat(alpha~), per-sample Hessian in (mu, sigma)); -inf off the support."""
         self.evaluations += 1
-        x, dxdy = self._inverse(a)
+        x, dxdy = self.transform.inverse(self.y, a, self.cut)
         if not np.all(np.isfinite(x)) or np.any(dxdy <= 0) or np.any(x <= 0):
             return -np.inf, np.nan, np.nan, None
         if self.cut is not None and np.max(x) > self.cut * (1 + _EDGE_RTOL):
