@@ -19,15 +19,9 @@ from . import params, pendant
 from .hyperelastic import settings_from_config, solve_drop
 
 
-def experiment_numbers(exp):
-    """(l_c in m, rho) of an experiment dict with its melt's properties merged in."""
-    lc = float(params.capillary_length(exp["gamma_N_per_m"], exp["rho_kg_per_m3"], exp["R_m"], exp["omega1_rpm"]))
-    return lc, float(exp["rho_kg_per_m3"])
-
-
 def alpha_at_speed(exp, omega_rpm, G_Pa, h0_over_lc):
     """alpha = rho R (Omega^2 - Omega1^2) h0 / G (Eq. 1) of a drop h0/l_c at the speed Omega (rpm)."""
-    lc, rho = experiment_numbers(exp)
+    lc, rho = params.Experiment.from_mapping(exp).lc_m, float(exp["rho_kg_per_m3"])
     w = np.asarray(omega_rpm, float)
     # R (Omega^2 - Omega1^2), zero at Omega1 itself (params.acceleration_jump asks for a speed-up)
     g = float(exp["R_m"]) * (params.rpm_to_rad_per_s(w) ** 2 - params.rpm_to_rad_per_s(float(exp["omega1_rpm"])) ** 2)
@@ -81,7 +75,7 @@ def stepped_drops(exp, G_Pa, omega_steps_rpm, h0_over_lc, n_omega, fem_cfg, shap
         save = alpha_at_speed(exp, steps, G_Pa, h0)
         runs.append(_run(h0, alphas, save, fem_cfg, shapes_cfg, threads))
     ds = _stack(runs, h0_over_lc)
-    lc, _ = experiment_numbers(exp)
+    lc = params.Experiment.from_mapping(exp).lc_m
     ds = ds.assign_coords(omega_rpm=("load", grid, {"units": "rpm", "long_name": "cylinder speed Omega"}))
     ds["omega_step_rpm"] = ("saved", steps, {"units": "rpm", "long_name": "speed of each acceleration step"})
     ds["h_mm"] = (ds["stretch"] * ds["h0_over_lc"] * lc * 1e3).assign_attrs(units="mm", long_name="steady drop height h = lambda h0")
@@ -92,7 +86,8 @@ def stepped_drops(exp, G_Pa, omega_steps_rpm, h0_over_lc, n_omega, fem_cfg, shap
 
 def stretched_drops(exp, G_Pa, h0_over_lc, n_load, fem_cfg, shapes_cfg, threads=1):
     """Fig. 1A: drops stretched by one jump Omega1 -> Omega2, saved at the final load."""
-    lc, _ = experiment_numbers(exp)
+    experiment = params.Experiment.from_mapping(exp)
+    lc = experiment.lc_m
     runs = []
     for h0 in h0_over_lc:
         a = float(alpha_at_speed(exp, exp["omega2_rpm"], G_Pa, h0))
@@ -103,7 +98,7 @@ def stretched_drops(exp, G_Pa, h0_over_lc, n_load, fem_cfg, shapes_cfg, threads=
     ds["h0_mm"] = (ds["h0_over_lc"] * lc * 1e3).assign_attrs(units="mm", long_name="seed-drop height h0")
     ds.attrs.update(_experiment_attrs(exp, lc, G_Pa))
     ds.attrs["omega2_rpm"] = float(exp["omega2_rpm"])
-    ds.attrs["alpha_tilde"] = float(params.alpha_tilde(float(exp["rho_kg_per_m3"]), float(params.acceleration_jump(exp["R_m"], exp["omega1_rpm"], exp["omega2_rpm"])), lc, G_Pa))
+    ds.attrs["alpha_tilde"] = experiment.alpha_tilde(G_Pa)
     return ds
 
 

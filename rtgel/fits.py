@@ -22,9 +22,8 @@ def _scalar(value, units, long_name):
 
 def process_numbers(exp):
     """l_c (m), g_eff (m/s^2 or None) and rho of an experiment dict (melt properties merged in)."""
-    lc = float(params.capillary_length(exp["gamma_N_per_m"], exp["rho_kg_per_m3"], exp["R_m"], exp["omega1_rpm"]))
-    g = float(params.acceleration_jump(exp["R_m"], exp["omega1_rpm"], exp["omega2_rpm"])) if exp.get("omega2_rpm") else None
-    return lc, g, float(exp["rho_kg_per_m3"])
+    e = params.Experiment.from_mapping(exp)
+    return e.lc_m, (e.g_eff_m_per_s2 if e.omega2_rpm else None), float(e.rho_kg_per_m3)
 
 
 def synthetic_sets(cfg, cut):

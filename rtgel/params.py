@@ -94,6 +94,11 @@ class Experiment:
     omega1_rpm: float
     omega2_rpm: float | None = None
 
+    @classmethod
+    def from_mapping(cls, exp) -> "Experiment":
+        """From a config experiment with its melt's properties merged in (other keys, e.g. melt, ignored)."""
+        return cls(exp["gamma_N_per_m"], exp["rho_kg_per_m3"], exp["R_m"], exp["omega1_rpm"], exp.get("omega2_rpm"))
+
     @property
     def lc_m(self) -> float:
         """Capillary length l_c (m)."""

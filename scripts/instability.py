@@ -13,7 +13,7 @@ delta0 = p.instability["coating_thickness_m"]
 
 rows = []
 for name, exp in p.experiments.items():
-    lc = float(params.capillary_length(exp["gamma_N_per_m"], exp["rho_kg_per_m3"], exp["R_m"], exp["omega1_rpm"]))
+    lc = params.Experiment.from_mapping(exp).lc_m
     rows.append(
         {
             "experiment": name,
