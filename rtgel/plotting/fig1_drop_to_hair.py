@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..instability import fastest_wavelength
 from . import style
 
 
@@ -23,7 +24,7 @@ def _outline(r, z):
 def figure_data(ds: xr.Dataset) -> pd.DataFrame:
     """The outlines drawn (mm): state (drop/hair), h0/l_c, x offset, r, z; and each drop's h0, h in mm."""
     lc_mm = 1e3 * float(ds.attrs["lc_m"])
-    wavelength = 2.0 * np.pi * np.sqrt(2.0) * lc_mm
+    wavelength = float(fastest_wavelength(lc_mm))
     rows = []
     for k, h0 in enumerate(ds["h0_over_lc"].values):
         d = ds.isel(h0_over_lc=k)
@@ -41,7 +42,7 @@ def figure_data(ds: xr.Dataset) -> pd.DataFrame:
 def plot(ds: xr.Dataset, plotting: dict):
     table = figure_data(ds)
     lc_mm = 1e3 * float(ds.attrs["lc_m"])
-    wavelength = 2.0 * np.pi * np.sqrt(2.0) * lc_mm
+    wavelength = float(fastest_wavelength(lc_mm))
     n = ds.sizes["h0_over_lc"]
     top = float(table.z_mm.max())
     fig, (ax_d, ax_h) = style.figure(plotting, aspect=0.62, nrows=2, sharex=True, sharey=True)

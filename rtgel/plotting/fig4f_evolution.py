@@ -15,11 +15,7 @@ from matplotlib import colors
 from .. import stats
 from ..fits import select_beta
 from . import style
-
-
-def _cut(ds):
-    c = ds.attrs.get("cut_h0_over_lc", "none")
-    return None if c in (None, "none") else float(c)
+from .fig4_hairs import _cut
 
 
 def figure_data(initial: xr.Dataset, beta_ds: xr.Dataset, beta_source: str, beta_value: float, plotting: dict) -> pd.DataFrame:

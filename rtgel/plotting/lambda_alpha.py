@@ -20,8 +20,6 @@ from .shape_family import draw_family
 
 MEASURED_COLUMNS = ("h0_over_lc", "alpha", "lambda")
 
-STATUS_PAST_LIMIT = 2
-
 
 def reference_beta(fem: xr.Dataset, h0_ref: float = 1.0) -> tuple[float, float]:
     """(h0, beta) of the drop closest to h0_ref: beta from the shape (Eq. 2)."""
@@ -51,7 +49,7 @@ def plot(fem: xr.Dataset, plotting: dict, shapes: xr.Dataset | None = None, meas
         c = cmap(norm(h))
         ok = status == 0
         ax.plot(alpha[ok], lam[ok], color=c, lw=1.0)
-        past = status == STATUS_PAST_LIMIT
+        past = fem.past_limit_point.values[k] == 1
         if past.any():
             ax.plot(alpha[past], lam[past], ls="none", marker="o", ms=2, mfc="none", mec=c, mew=0.6)
     a = np.linspace(0.0, float(alpha.max()), 200)
