@@ -12,6 +12,7 @@ held fixed at --mu, --sigma (the paper's values by default) and taken as exact.
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 
@@ -27,7 +28,7 @@ def register(subparsers):
         "fit-hairs",
         help="fit alpha~ and G to one pattern of hair heights",
         description=__doc__,
-        formatter_class=__import__("argparse").ArgumentDefaultsHelpFormatter,
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("file", help="CSV with one column h_over_lc or h_mm (or --column/--unit)")
     p.add_argument("--column", default=None, help="height column (default: h_over_lc or h_mm)")

@@ -29,8 +29,8 @@ measured from the film around the drop, and the film itself is pulled up a littl
 Both u_z(tip) and u_z(edge) are recorded, so (h0 + u_z(tip)) / h0 can be formed as well.
 
 Load continuation (``continuation``) is kept apart from the physics: adaptive steps in alpha with
-a tangent predictor, halving on failure and growth on easy steps, landing exactly on every
-requested alpha; past a load maximum it switches to controlling the tip displacement.
+a predictor (settings.predictor: quadratic extrapolation or the tangent), halving on failure and
+growth on easy steps, landing exactly on every requested alpha; past a load maximum it switches to controlling the tip displacement.
 """
 
 from __future__ import annotations
@@ -507,8 +507,9 @@ class _Path:
 def continuation(problem: NeoHookeanCell, alphas, settings: ContinuationSettings | None = None, save_alphas=(), on_save=None) -> Curve:
     """Follow the equilibrium from the stress-free drop (alpha = 0) through the requested alphas.
 
-    Load control: adaptive steps in alpha with a tangent predictor (du/dalpha from the last
-    factorisation), shrinking on failure, growing after easy steps, landing exactly on every
+    Load control: adaptive steps in alpha with a predictor (``settings.predictor``: the tangent
+    du/dalpha from the last factorisation, or quadratic extrapolation through the last three
+    converged states), shrinking on failure, growing after easy steps, landing exactly on every
     requested alpha. Where d(lambda)/d(alpha) exceeds `switch_slope` or load steps keep failing
     (a steep rise or a load maximum: the elastic Rayleigh-Taylor instability of flat drops), it
     switches to tip-displacement control, which passes load maxima; every requested alpha crossed
