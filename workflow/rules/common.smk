@@ -115,9 +115,13 @@ FITS = f"{RESULTS}/fits"
 FEM_DATASET = f"{RESULTS}/fem/lambda_alpha.nc"
 
 
-def user_measurements(kind):
-    """Declared measurement files of one kind ('hairs' or 'drops'), by name."""
-    return {m["name"]: m for m in config["measurements"] if m["kind"] == kind}
+def user_measurements(kind=None):
+    """Declared measurement files of one kind ('hairs' or 'drops'; None: all), by name."""
+    return {
+        m["name"]: m
+        for m in config["measurements"]
+        if kind is None or m["kind"] == kind
+    }
 
 
 def drop_sets():
@@ -156,14 +160,13 @@ def fit_experiment(dataset):
             )
         exp["omega2_rpm"] = w2
         return exp
-    m = {x["name"]: x for x in config["measurements"]}[dataset]
-    return experiment_params(m["experiment"])
+    return experiment_params(user_measurements()[dataset]["experiment"])
 
 
 def heights_file(dataset):
     if dataset.startswith("synthetic_"):
         return f"{SYNTHETIC}/{dataset}.csv"
-    return {m["name"]: m for m in config["measurements"]}[dataset]["path"]
+    return user_measurements()[dataset]["path"]
 
 
 def height_spec(dataset):
@@ -172,13 +175,13 @@ def height_spec(dataset):
         return {"column": "h0_over_lc", "unit": "lc"}
     if dataset.startswith("synthetic_"):
         return {"column": "h_over_lc", "unit": "lc"}
-    m = {x["name"]: x for x in config["measurements"]}[dataset]
+    m = user_measurements()[dataset]
     return {"column": m.get("column"), "unit": m.get("unit")}
 
 
 def initial_set(dataset):
     """The drop set whose mu, sigma a hair fit uses ('paper' for the paper's values)."""
-    m = {x["name"]: x for x in config["measurements"]}.get(dataset, {})
+    m = user_measurements().get(dataset, {})
     return m.get("initial", config["fit"]["initial"])
 
 
