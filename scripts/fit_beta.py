@@ -8,7 +8,7 @@ from rtgel.fits import beta_fits
 
 cfg = snakemake.params.fit
 if snakemake.input.initial:
-    ini = read_dataset(snakemake.input.initial)
+    ini = read_dataset(snakemake.input.initial[0])
     mu, sigma = float(ini["mu"]), float(ini["sigma"])
 else:
     mu, sigma = stats.PAPER_MU, stats.PAPER_SIGMA

@@ -185,9 +185,13 @@ def initial_set(dataset):
     return m.get("initial", config["fit"]["initial"])
 
 
-def initial_fit_input(wildcards):
-    name = initial_set(wildcards.dataset)
+def initial_fit_file(name):
+    """The initial-drop fit of drop set `name` (none for 'paper': the paper's mu, sigma)."""
     return [] if name == "paper" else [f"{FITS}/initial_{name}.nc"]
+
+
+def initial_fit_input(wildcards):
+    return initial_fit_file(initial_set(wildcards.dataset))
 
 
 def heights_input(wildcards):

@@ -43,11 +43,7 @@ rule fit_initial:
 rule fit_beta:
     input:
         shapes=f"{RESULTS}/shapes/shapes.nc",
-        initial=(
-            []
-            if config["fit"]["initial"] == "paper"
-            else f"{FITS}/initial_{config['fit']['initial']}.nc"
-        ),
+        initial=initial_fit_file(config["fit"]["initial"]),
         fem=fem_input(),
     output:
         nc=f"{FITS}/beta.nc",
