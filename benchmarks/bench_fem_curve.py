@@ -23,6 +23,7 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
 from rtgel import hyperelastic as he  # noqa: E402
+from rtgel.config import settings_from_config  # noqa: E402
 from rtgel.cell import build_cell  # noqa: E402
 from rtgel.pendant import pendant_drop  # noqa: E402
 
@@ -37,7 +38,7 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())["fem"]
-    spec, newton, cont = he.settings_from_config(cfg)
+    spec, newton, cont = settings_from_config(cfg)
     ng.SetNumThreads(1)
     drop = pendant_drop(args.h0)
     alphas = he.alpha_grid(args.alpha_max, args.alpha_step)

@@ -21,6 +21,7 @@ import ngsolve as ng  # noqa: E402
 import yaml  # noqa: E402
 
 from rtgel import hyperelastic as he  # noqa: E402
+from rtgel.config import settings_from_config  # noqa: E402
 from rtgel.cell import build_cell  # noqa: E402
 from rtgel.pendant import pendant_drop  # noqa: E402
 
@@ -42,7 +43,7 @@ def main():
     ap.add_argument("--factors", type=float, nargs=3, default=[1.0, 2.0, 4.0])
     args = ap.parse_args()
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())["fem"]
-    spec, newton, cont = he.settings_from_config(cfg)
+    spec, newton, cont = settings_from_config(cfg)
     ng.SetNumThreads(1)
     print(f"lambda at alpha = {args.alpha}; mesh levels: default sizes / {args.factors}")
     for h0 in args.h0:

@@ -16,7 +16,8 @@ import numpy as np
 import xarray as xr
 
 from . import params, pendant
-from .hyperelastic import settings_from_config, solve_drop
+from .config import settings_from_config
+from .hyperelastic import solve_drop
 
 
 def alpha_at_speed(exp, omega_rpm, G_Pa, h0_over_lc):

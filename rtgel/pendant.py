@@ -301,3 +301,23 @@ def family_dataset(drops, limit: StabilityLimit | None = None):
             stability_limit_kappa0=limit.kappa0,
         )
     return ds
+
+
+def select_shape(shapes, key):
+    """The profile (r, z, h0, beta) of one job key in the shapes dataset (family_dataset)."""
+    h_all = shapes["h0_over_lc"].values
+    if key == "limit":
+        if "stability_limit_h0_over_lc" not in shapes.attrs:
+            raise KeyError("the shapes dataset does not record the stability limit")
+        target = float(shapes.attrs["stability_limit_h0_over_lc"])
+    elif key.startswith("h"):
+        target = float(key[1:])
+    else:
+        raise KeyError(f"unknown shape key {key!r} (expected h<h0/l_c> or limit)")
+    k = int(np.argmin(abs(h_all - target)))
+    if abs(h_all[k] - target) > 1e-6 * max(1.0, target):
+        raise KeyError(f"no drop with h0/l_c = {target} in the shapes dataset (it has {h_all.tolist()})")
+    ds = shapes.isel(h0_over_lc=k)
+    r, z = ds["r"].values, ds["z"].values
+    good = np.isfinite(r) & np.isfinite(z)
+    return r[good], z[good], float(h_all[k]), float(ds["beta"])

@@ -4,7 +4,9 @@ import logging
 import time
 
 from rtgel.datasets import read_dataset, write_dataset
-from rtgel.hyperelastic import alpha_grid, settings_from_config, select_shape, solve_drop
+from rtgel.config import settings_from_config
+from rtgel.hyperelastic import alpha_grid, solve_drop
+from rtgel.pendant import select_shape
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(message)s", force=True)
 cfg = snakemake.params.fem

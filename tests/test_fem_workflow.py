@@ -5,6 +5,7 @@ import pytest
 
 from conftest import run_snakemake
 from rtgel import hyperelastic as he
+from rtgel.config import settings_from_config, shape_keys
 from rtgel import pendant
 from rtgel.datasets import read_dataset
 
@@ -15,7 +16,7 @@ def test_fem_stage(tmp_path, tiny):
     """One job per drop, then the family dataset and Fig. 3. The stored curve equals an
     independent library run on the same drop, and the dataset carries every diagnostic."""
     run_snakemake(tmp_path, tiny, "results/figures/lambda_alpha.png")
-    keys = he.shape_keys(tiny["shapes"])
+    keys = shape_keys(tiny["shapes"])
     for key in keys:
         assert (tmp_path / f"results/fem/curves/{key}.nc").exists()
     fem = read_dataset(tmp_path / "results/fem/lambda_alpha.nc")
@@ -34,7 +35,7 @@ def test_fem_stage(tmp_path, tiny):
     for k, n in enumerate(fem.n_triangles.values):
         assert np.all(fem.triangles.values[k, :n] >= 0) and np.all(fem.triangles.values[k, n:] == -1)
     drop = pendant.pendant_drop(1.0, n_points=tiny["shapes"]["n_profile_points"])
-    spec, newton, cont = he.settings_from_config(cfg)
+    spec, newton, cont = settings_from_config(cfg)
     ref = he.solve_drop(drop.r, drop.z, alphas, [], spec, newton, cont, cfg["film_height"], cfg["cell_radius"])
     got = fem.stretch.sel(h0_over_lc=1.0, method="nearest").values
     assert np.allclose(got, ref.stretch.values, atol=1e-9)
@@ -45,4 +46,4 @@ def test_fem_stage(tmp_path, tiny):
 
 def test_shape_keys():
     """Job keys are known before the shapes exist: one per configured height, 'limit' for the fold."""
-    assert he.shape_keys({"h0_over_lc": [1.0, 0.5, 1.0], "include_stability_limit": True}) == ["h0.5", "h1", "limit"]
+    assert shape_keys({"h0_over_lc": [1.0, 0.5, 1.0], "include_stability_limit": True}) == ["h0.5", "h1", "limit"]

@@ -98,8 +98,8 @@ def reference_archive(wildcards):
 
 
 def fem_keys():
-    """One job key per drop of the shape family (rtgel.hyperelastic.shape_keys)."""
-    from rtgel.hyperelastic import shape_keys
+    """One job key per drop of the shape family (rtgel.config.shape_keys)."""
+    from rtgel.config import shape_keys
 
     return shape_keys(config["shapes"])
 
