@@ -1,10 +1,10 @@
-"""Rule figure_instability: Fig. S2 analogue (wavelength and growth time against Omega1)."""
+"""Rule figure_instability: Fig. S2 analogue (wavelength and growth time against Omega1); config plotting.instability."""
 
-from rtgel.datasets import atomic_path, read_dataset
+from rtgel.datasets import read_dataset
 from rtgel.plotting import instability, style
+from rtgel.plotting.common import write_table
 
-sweep = read_dataset(snakemake.input.sweep)
-fig = instability.plot(sweep, snakemake.params.plotting)
-style.save(fig, snakemake.output.pdf, snakemake.output.png, snakemake.params.plotting["dpi"])
-with atomic_path(snakemake.output.data) as tmp:
-    instability.figure_data(sweep).to_csv(tmp, index=False, float_format="%.8g")
+plotting = snakemake.params.plotting
+data = instability.figure_data(read_dataset(snakemake.input.sweep), plotting)
+write_table(data.table, snakemake.output.data)
+style.save(instability.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])

@@ -1,12 +1,11 @@
-"""Rule figure_lambda_alpha: stretch against dimensionless gravity for the drop family (Fig. 3)."""
+"""Rule figure_lambda_alpha: stretch against dimensionless gravity for the drop family (Fig. 3); config plotting.lambda_alpha."""
 
-from rtgel.datasets import atomic_path, read_dataset
+from rtgel.datasets import read_dataset
 from rtgel.plotting import lambda_alpha, style
+from rtgel.plotting.common import write_table
 
-fem = read_dataset(snakemake.input.fem)
-shapes = read_dataset(snakemake.input.shapes)
+plotting = snakemake.params.plotting
 measured = lambda_alpha.read_measured(snakemake.input.measured[0]) if snakemake.input.measured else None
-fig = lambda_alpha.plot(fem, snakemake.params.plotting, shapes, measured)
-style.save(fig, snakemake.output.pdf, snakemake.output.png, snakemake.params.plotting["dpi"])
-with atomic_path(snakemake.output.data) as tmp:
-    lambda_alpha.figure_data(fem).to_csv(tmp, index=False, float_format="%.8g")
+data = lambda_alpha.figure_data(read_dataset(snakemake.input.fem), read_dataset(snakemake.input.shapes), measured, plotting)
+write_table(data.table, snakemake.output.data)
+style.save(lambda_alpha.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])

@@ -1,10 +1,10 @@
-"""Rule figure_shape_family: the drop-shape family (inset of Fig. 3)."""
+"""Rule figure_shape_family: the drop-shape family (inset of Fig. 3); config plotting.shape_family."""
 
-from rtgel.datasets import atomic_path, read_dataset
+from rtgel.datasets import read_dataset
 from rtgel.plotting import shape_family, style
+from rtgel.plotting.common import write_table
 
-shapes = read_dataset(snakemake.input.shapes)
-fig = shape_family.plot(shapes, snakemake.params.plotting)
-style.save(fig, snakemake.output.pdf, snakemake.output.png, snakemake.params.plotting["dpi"])
-with atomic_path(snakemake.output.data) as tmp:
-    shape_family.figure_data(shapes).to_csv(tmp, index=False, float_format="%.8g")
+plotting = snakemake.params.plotting
+data = shape_family.figure_data(read_dataset(snakemake.input.shapes), plotting)
+write_table(data.table, snakemake.output.data)
+style.save(shape_family.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])

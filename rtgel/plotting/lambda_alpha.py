@@ -1,10 +1,11 @@
 """Fig. 3: stretch against dimensionless gravity for the family of drops.
 
-FEM curves lambda(alpha) (results/fem/lambda_alpha.nc), one per seed drop, coloured by h0/l_c;
-points on a branch reached after a load maximum drawn as open markers; Eq. 3 with beta from the
-shape (the reference drop h0 = l_c) dashed, its second-order expansion dotted; the shape family as
-an inset with a scale bar of l_c (results/shapes/shapes.nc); measured drops as markers with error
-bars when a measurement file is given.
+Rule figure_lambda_alpha, config key plotting.lambda_alpha. FEM curves lambda(alpha)
+(results/fem/lambda_alpha.nc, rtgel.fem.curves), one per seed drop, coloured by h0/l_c; points on
+a branch reached after a load maximum drawn as open markers; Eq. 3 with beta from the shape (the
+reference drop h0 = l_c) dashed, its second-order expansion dotted; the shape family as an inset with
+a scale bar of l_c (results/shapes/shapes.nc, drawn by rtgel.plotting.shape_family); measured drops
+as markers with error bars when a measurement file is given (config figures.lambda_alpha.measured).
 """
 
 from __future__ import annotations
@@ -15,8 +16,9 @@ import xarray as xr
 from matplotlib import colors
 
 from .. import model
-from . import style
-from .shape_family import draw_family
+from . import common, style
+from .common import FigureData
+from .shape_family import draw_family, profiles
 
 MEASURED_COLUMNS = ("h0_over_lc", "alpha", "lambda")
 
@@ -30,62 +32,80 @@ def reference_beta(fem: xr.Dataset, h0_ref: float = 1.0) -> tuple[float, float]:
 def read_measured(path) -> pd.DataFrame:
     """Measured drops: CSV with columns h0_over_lc, alpha, lambda (optional alpha_err, lambda_err,
     experiment); '#' starts a comment."""
-    table = pd.read_csv(path, comment="#")
-    missing = [c for c in MEASURED_COLUMNS if c not in table.columns]
-    if missing:
-        raise ValueError(f"{path}: missing columns {missing} (needs {list(MEASURED_COLUMNS)})")
-    return table
+    return common.read_measured(path, MEASURED_COLUMNS)
 
 
-def plot(fem: xr.Dataset, plotting: dict, shapes: xr.Dataset | None = None, measured: pd.DataFrame | None = None):
+def figure_data(fem: xr.Dataset, shapes: xr.Dataset | None, measured: pd.DataFrame | None, plotting: dict) -> FigureData:
+    """lambda and status per drop and alpha, with Eq. 3 at each drop's beta (table). Drawn:
+    past_limit_point (row by row with the table), the Eq. 3 curve and its expansion at the reference
+    beta (alpha_grid, eq3, expansion, beta, eq3_at_alpha_max), the shape profiles (None without
+    shapes) and the measured points."""
+    curves = fem[["stretch", "status", "past_limit_point"]].to_dataframe().reset_index()
+    table = curves.drop(columns="past_limit_point")
+    beta_of = dict(zip(fem.h0_over_lc.values, fem.beta.values))
+    table["eq3_stretch"] = [float(model.stretch(a, beta_of[h])) for a, h in zip(table.alpha, table.h0_over_lc)]
+    alpha_max = fem.alpha.values.max()
+    grid = np.linspace(0.0, float(alpha_max), 200)
+    _, beta = reference_beta(fem)
+    drawn = {
+        "past_limit_point": curves.past_limit_point.values == 1,
+        "alpha_grid": grid,
+        "eq3": model.stretch(grid, beta),
+        "expansion": model.stretch_expansion(grid, beta),
+        "beta": beta,
+        "eq3_at_alpha_max": float(model.stretch(alpha_max, beta)),
+        "shapes": None if shapes is None else profiles(shapes),
+        "measured": measured,
+    }
+    return FigureData(table, drawn)
+
+
+def _draw_measured(ax, measured: pd.DataFrame, cmap, norm) -> None:
+    """Measured drops with their error bars, one marker per experiment, filled by h0/l_c."""
+    groups = measured.groupby("experiment", sort=False) if "experiment" in measured else [("measured", measured)]
+    for j, (label, m) in enumerate(groups):
+        ax.errorbar(
+            m["alpha"], m["lambda"], xerr=m.get("alpha_err"), yerr=m.get("lambda_err"), ls="none",
+            marker="osD^v"[j % 5], ms=3.5, mfc="none", mew=0.7, color="0.2", elinewidth=0.5, label=str(label),
+        )
+    ax.scatter(measured["alpha"], measured["lambda"], c=measured["h0_over_lc"], cmap=cmap, norm=norm, s=6, zorder=3)
+
+
+def plot(data: FigureData, plotting: dict):
+    t, drawn = data.table, data.drawn
     fig, ax = style.figure(plotting, aspect=0.8)
     cmap = style.plt.get_cmap(plotting["colormap"])
-    h0 = fem.h0_over_lc.values
+    h0 = pd.unique(t.h0_over_lc)
     norm = colors.Normalize(vmin=0.0, vmax=float(h0.max()))
-    alpha = fem.alpha.values
-    for k, h in enumerate(h0):
-        lam = fem.stretch.values[k]
-        status = fem.status.values[k]
+    for h in h0:
+        rows = (t.h0_over_lc == h).values
+        alpha, lam = t.alpha.values[rows], t.stretch.values[rows]
         c = cmap(norm(h))
-        ok = status == 0
+        ok = t.status.values[rows] == 0
         ax.plot(alpha[ok], lam[ok], color=c, lw=1.0)
-        past = fem.past_limit_point.values[k] == 1
+        past = drawn["past_limit_point"][rows]
         if past.any():
             ax.plot(alpha[past], lam[past], ls="none", marker="o", ms=2, mfc="none", mec=c, mew=0.6)
-    a = np.linspace(0.0, float(alpha.max()), 200)
-    h_ref, beta = reference_beta(fem)
-    ax.plot(a, model.stretch(a, beta), "k--", lw=0.9, label=rf"Eq. 3, $\beta = {beta:.3f}$")
-    ax.plot(a, model.stretch_expansion(a, beta), "k:", lw=0.9, label="2nd order")
-    finite = np.isfinite(fem.stretch.values)
-    top = float(np.nanmax(fem.stretch.values[finite])) if finite.any() else 2.0
-    ax.set_ylim(0.9, 1.05 * max(top, float(model.stretch(alpha.max(), beta))))
-    ax.set_xlim(0.0, float(alpha.max()))
+    a, alpha_max = drawn["alpha_grid"], float(t.alpha.max())
+    ax.plot(a, drawn["eq3"], "k--", lw=0.9, label=rf"Eq. 3, $\beta = {drawn['beta']:.3f}$")
+    ax.plot(a, drawn["expansion"], "k:", lw=0.9, label="2nd order")
+    finite = np.isfinite(t.stretch.values)
+    top = float(np.nanmax(t.stretch.values[finite])) if finite.any() else 2.0
+    ax.set_ylim(0.9, 1.05 * max(top, drawn["eq3_at_alpha_max"]))
+    ax.set_xlim(0.0, alpha_max)
     ax.set_xlabel(r"$\alpha = \rho g_\mathrm{eff} h_0 / G$")
     ax.set_ylabel(r"$\lambda = h / h_0$")
+    measured = drawn["measured"]
     if measured is not None and len(measured):
-        groups = measured.groupby("experiment", sort=False) if "experiment" in measured else [("measured", measured)]
-        for j, (label, m) in enumerate(groups):
-            ax.errorbar(
-                m["alpha"], m["lambda"], xerr=m.get("alpha_err"), yerr=m.get("lambda_err"), ls="none",
-                marker="osD^v"[j % 5], ms=3.5, mfc="none", mew=0.7, color="0.2", elinewidth=0.5, label=str(label),
-            )
-        ax.scatter(measured["alpha"], measured["lambda"], c=measured["h0_over_lc"], cmap=cmap, norm=norm, s=6, zorder=3)
+        _draw_measured(ax, measured, cmap, norm)
     ax.plot([], [], color=cmap(norm(float(h0[len(h0) // 2]))), lw=1.0, label="FEM")
     ax.legend(loc="upper left", frameon=False)
     sm = style.plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, label=r"$h_0/\ell_c$")
-    if shapes is not None:
+    if drawn["shapes"] is not None:
         w = float(plotting.get("inset_width", 0.42))
         inset = ax.inset_axes([0.98 - w, 0.04, w, 0.55 * w])
-        draw_family(inset, shapes, cmap, norm, scale_bar=True)
+        draw_family(inset, drawn["shapes"], cmap, norm, scale_bar=True)
         inset.axis("off")
         inset.set_title("seed drops", fontsize=6.5, pad=1)
     return fig
-
-
-def figure_data(fem: xr.Dataset) -> pd.DataFrame:
-    """The numbers drawn: lambda and status per drop and alpha, with Eq. 3 at each drop's beta."""
-    df = fem[["stretch", "status"]].to_dataframe().reset_index()
-    beta = dict(zip(fem.h0_over_lc.values, fem.beta.values))
-    df["eq3_stretch"] = [float(model.stretch(a, beta[h])) for a, h in zip(df.alpha, df.h0_over_lc)]
-    return df
