@@ -1,11 +1,10 @@
-"""Rule figure_fem_vs_model: one hair set fitted with Eq. 3 and with the FEM stretch surface."""
+"""Rule figure_fem_vs_model: one hair set fitted with Eq. 3 and with the FEM stretch surface; config plotting.fem_vs_model."""
 
-from rtgel.datasets import atomic_path, read_dataset
+from rtgel.datasets import read_dataset
 from rtgel.plotting import fem_vs_model, style
+from rtgel.plotting.common import write_table
 
 plotting = snakemake.params.plotting
-ds = read_dataset(snakemake.input.fit)
-fig = fem_vs_model.plot(ds, plotting)
-style.save(fig, snakemake.output.pdf, snakemake.output.png, plotting["dpi"])
-with atomic_path(snakemake.output.data) as tmp:
-    fem_vs_model.figure_data(ds, plotting).to_csv(tmp, index=False, float_format="%.8g")
+data = fem_vs_model.figure_data(read_dataset(snakemake.input.fit), plotting)
+write_table(data.table, snakemake.output.data)
+style.save(fem_vs_model.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])

@@ -1,12 +1,11 @@
-"""Rule figure_hairs: Fig. 4A-D (histograms of h0/l_c and h/l_c, log-normal fit, fitted model)."""
+"""Rule figure_hairs: Fig. 4A-D (histograms of h0/l_c and h/l_c, log-normal fit, fitted model); config plotting.hairs."""
 
-from rtgel.datasets import atomic_path, read_dataset
-from rtgel.plotting import fig4_hairs, style
+from rtgel.datasets import read_dataset
+from rtgel.plotting import hairs, style
+from rtgel.plotting.common import write_table
 
 plotting = snakemake.params.plotting
 initial = read_dataset(snakemake.input.initial)
-hairs = [read_dataset(p) for p in snakemake.input.hairs]
-fig = fig4_hairs.plot(initial, hairs, plotting)
-style.save(fig, snakemake.output.pdf, snakemake.output.png, plotting["dpi"])
-with atomic_path(snakemake.output.data) as tmp:
-    fig4_hairs.figure_data(initial, hairs, plotting).to_csv(tmp, index=False, float_format="%.8g")
+data = hairs.figure_data(initial, [read_dataset(p) for p in snakemake.input.hairs], plotting)
+write_table(data.table, snakemake.output.data)
+style.save(hairs.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])

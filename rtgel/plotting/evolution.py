@@ -1,8 +1,9 @@
 """Fig. 4F: the predicted hair-height distribution of Eq. 4 as alpha~ grows (continuous colour map).
 
-The initial log-normal (mu, sigma, cut at the stability limit) comes from the initial fit dataset and
-beta from the beta dataset (the source the G fits use); the curves are Eq. 4 with the Eq. 3 transform,
-evaluated with rtgel.stats.
+Rule figure_evolution, config key plotting.evolution. The initial log-normal (mu, sigma, cut at the
+stability limit) comes from the initial fit dataset (results/fits/initial_<set>.nc) and beta from the
+beta dataset (results/fits/beta.nc, the source the G fits use: config fit.beta_source); the curves
+are Eq. 4 with the Eq. 3 transform, evaluated with rtgel.stats.
 """
 
 from __future__ import annotations
@@ -15,24 +16,25 @@ from matplotlib import colors
 from .. import stats
 from ..fits import select_beta
 from . import style
-from .fig4_hairs import _cut
+from .common import FigureData, stored_cut
 
 
-def figure_data(initial: xr.Dataset, beta_ds: xr.Dataset, beta_source: str, beta_value: float, plotting: dict) -> pd.DataFrame:
-    """P(h/l_c) of Eq. 4 on a grid of h/l_c for each alpha~ of the colour scale: alpha_tilde, y, pdf."""
+def figure_data(initial: xr.Dataset, beta_ds: xr.Dataset, beta_source: str, beta_value: float, plotting: dict) -> FigureData:
+    """P(h/l_c) of Eq. 4 on a grid of h/l_c for each alpha~ of the colour scale: alpha_tilde,
+    h_over_lc, pdf, with the beta, mu and sigma of the curves (table; nothing else drawn)."""
     beta, _ = select_beta(beta_ds, beta_source, beta_value)
-    mu, sigma, cut = float(initial["mu"]), float(initial["sigma"]), _cut(initial)
+    mu, sigma, cut = float(initial["mu"]), float(initial["sigma"]), stored_cut(initial)
     alphas = np.linspace(0.0, plotting["alpha_tilde_max"], plotting["n_curves"])
     y = np.linspace(1e-3, plotting["h_over_lc_max"], plotting["n_curve_points"])
     rows = []
     for a in alphas:
         pdf = stats.HairDistribution(a, beta=beta, mu=mu, sigma=sigma, cut=cut).pdf(y)
         rows.append(pd.DataFrame({"alpha_tilde": a, "h_over_lc": y, "pdf": pdf, "beta": beta, "mu": mu, "sigma": sigma}))
-    return pd.concat(rows, ignore_index=True)
+    return FigureData(pd.concat(rows, ignore_index=True))
 
 
-def plot(initial: xr.Dataset, beta_ds: xr.Dataset, beta_source: str, beta_value: float, plotting: dict):
-    table = figure_data(initial, beta_ds, beta_source, beta_value, plotting)
+def plot(data: FigureData, plotting: dict):
+    table = data.table
     fig, ax = style.figure(plotting, aspect=0.7)
     cmap = style.plt.get_cmap(plotting.get("evolution_colormap", plotting["colormap"]))
     norm = colors.Normalize(vmin=0.0, vmax=plotting["alpha_tilde_max"])
