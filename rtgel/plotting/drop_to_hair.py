@@ -71,6 +71,7 @@ def _draw_cells(ax, table: pd.DataFrame, wavelength: float, top: float, fill) ->
 
 
 def plot(data: FigureData, plotting: dict):
+    """Two rows at true scale sharing their axes: the drops (top) and the hairs (bottom), a scale bar."""
     table, d = data.table, data.drawn
     wavelength = d["wavelength_mm"]
     top = float(table.z_mm.max())

@@ -34,6 +34,7 @@ def figure_data(initial: xr.Dataset, beta_ds: xr.Dataset, beta_source: str, beta
 
 
 def plot(data: FigureData, plotting: dict):
+    """One curve per alpha~, coloured by it, with the mu, sigma and beta they share."""
     table = data.table
     fig, ax = style.figure(plotting, aspect=0.7)
     cmap = style.plt.get_cmap(plotting.get("evolution_colormap", plotting["colormap"]))

@@ -61,6 +61,7 @@ def _fit_lines(table: pd.DataFrame, drawn: dict, ax) -> list[str]:
 
 
 def plot(data: FigureData, plotting: dict):
+    """The histogram, the initial fit dashed, both fitted models and their annotation."""
     table = data.table
     fig, ax = style.figure(plotting, aspect=0.75)
     h = table[table.curve == "histogram"]

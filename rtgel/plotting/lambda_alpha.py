@@ -72,6 +72,7 @@ def _draw_measured(ax, measured: pd.DataFrame, cmap, norm) -> None:
 
 
 def plot(data: FigureData, plotting: dict):
+    """One axes: the FEM curves, Eq. 3 and its expansion, the measured drops, the seed-drop inset."""
     t, drawn = data.table, data.drawn
     fig, ax = style.figure(plotting, aspect=0.8)
     cmap = style.plt.get_cmap(plotting["colormap"])

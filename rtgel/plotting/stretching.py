@@ -148,6 +148,7 @@ def _panel_c(ax_c, table: pd.DataFrame, d: dict, plotting: dict) -> None:
 
 
 def plot(data: FigureData, plotting: dict):
+    """Panel B and panel C side by side, two journal columns wide."""
     style.apply(plotting)
     fig = style.plt.figure(figsize=(2.0 * plotting["column_width_in"], 0.4 * 2.0 * plotting["column_width_in"]))
     sub = fig.subfigures(1, 2, width_ratios=[1.3, 1.0])
