@@ -180,3 +180,28 @@ def test_a_plotting_change_reruns_only_that_figure(rendered):
     out = proc.stdout + proc.stderr
     jobs = set(re.findall(r"^(\w+)\s+\d+$", out.split("Job stats:")[1], flags=re.M)) - {"total"}
     assert jobs == {"figure_hairs", "figures"}, out[-2000:]
+
+
+def test_plot_draws_the_figure_data_the_rule_wrote(rendered, tmp_path):
+    """figure_data recomputed from the datasets gives the CSV the rule wrote, byte for byte, and plot
+    draws its curves: Fig. 4F's lines are the table's densities, Fig. 4B's solid line its model."""
+    from rtgel.plotting import evolution, hairs
+    from rtgel.plotting.common import write_table
+
+    tmp, cfg = rendered
+    shared = {k: v for k, v in cfg["plotting"].items() if not isinstance(v, dict)}
+    initial = read_dataset(tmp / "results/fits/initial_synthetic_initial.nc")
+    fit = cfg["fit"]
+    ev_plotting, hr_plotting = ({**shared, **cfg["plotting"][name]} for name in ("evolution", "hairs"))
+    ev = evolution.figure_data(initial, read_dataset(tmp / "results/fits/beta.nc"), fit["beta_source"], fit["beta_value"], ev_plotting)
+    sets = [read_dataset(tmp / f"results/fits/G_synthetic_{name}.nc") for name in cfg["synthetic"]["patterns"]]
+    hr = hairs.figure_data(initial, sets, hr_plotting)
+    for name, data in (("evolution", ev), ("hairs", hr)):
+        write_table(data.table, tmp_path / f"{name}.csv")
+        assert (tmp_path / f"{name}.csv").read_bytes() == (tmp / f"results/figures/{name}.csv").read_bytes(), name
+    lines = evolution.plot(ev, ev_plotting).axes[0].get_lines()
+    curves = [d.pdf.values for _, d in ev.table.groupby("alpha_tilde", sort=True)]
+    assert len(lines) == len(curves) and all(np.array_equal(ln.get_ydata(), y, equal_nan=True) for ln, y in zip(lines, curves))
+    model = hr.table[(hr.table.panel == "B") & (hr.table.curve == "model")]
+    solid = [ln for ln in hairs.plot(hr, hr_plotting).axes[1].get_lines() if ln.get_linestyle() == "-"]
+    assert len(solid) == 1 and np.array_equal(solid[0].get_ydata(), model.y.values, equal_nan=True)
