@@ -1,0 +1,110 @@
+"""Fig. 4A-D: distributions of the initial drop heights h0/l_c and of the hair heights h/l_c.
+
+Panel A: histogram of the drops with the fitted (truncated) log-normal LN(mu, sigma), dashed.
+Panels B, C, ...: one per stretched pattern, histogram of h/l_c, the initial fit dashed and the
+fitted model of Eq. 4 (Eq. 3 transform) solid, annotated with the fitted G (and its interval) and
+alpha~.
+
+Rule figure_hairs, config key plotting.hairs. Reads the fit datasets only (rules fit_initial and
+fit_G, rtgel.fits: results/fits/initial_<set>.nc, G_<set>.nc).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from .. import stats
+from . import style
+from .common import FigureData, dataset_label, fit_initial_density, histogram, stored_cut
+
+LETTERS = "ABCDEFGHIJKLMNOP"
+
+
+def initial_curve(initial: xr.Dataset, x):
+    """The fitted truncated log-normal density of h0/l_c (paper: dashed curve of Fig. 4A)."""
+    return stats.TruncatedLogNormal(float(initial["mu"]), float(initial["sigma"]), stored_cut(initial)).pdf(x)
+
+
+def _initial_text(initial: xr.Dataset) -> str:
+    mu, sigma = float(initial["mu"]), float(initial["sigma"])
+    return "\n".join([rf"$\mu = {mu:.3f}$", rf"$\sigma = {sigma:.3f}$", f"n = {initial.sizes['sample']}"])
+
+
+def _fit_text(ds: xr.Dataset) -> str:
+    G, lo, hi = (float(ds[k]) for k in ("G_eq3", "G_eq3_low", "G_eq3_high"))
+    a = float(ds["alpha_tilde_eq3"])
+    return "\n".join(
+        [
+            rf"$G = {G:.1f}$ Pa",
+            rf"CI [{lo:.1f}, {hi:.1f}] Pa",
+            rf"$\tilde\alpha = {a:.2f}$",
+            f"n = {ds.sizes['sample']}",
+        ]
+    )
+
+
+def figure_data(initial: xr.Dataset, hairs: list[xr.Dataset], plotting: dict) -> FigureData:
+    """Every curve drawn, as a long table: panel, dataset, curve (histogram/lognormal/model), x, y.
+    Drawn: panels, one (title, annotation) per panel A, B, ..."""
+    rows = []
+
+    def add(panel, name, curve, x, y):
+        rows.append(pd.DataFrame({"panel": panel, "dataset": name, "curve": curve, "x": np.asarray(x, float), "y": np.asarray(y, float)}))
+
+    centres, dens, upper = histogram(initial["h0_over_lc"].values, plotting["bins"])
+    name = initial.attrs.get("dataset", "initial")
+    add("A", name, "histogram", centres, dens)
+    grid = np.linspace(1e-3, upper, plotting["n_curve_points"])
+    add("A", name, "lognormal", grid, initial_curve(initial, grid))
+    panels = [(dataset_label(initial), _initial_text(initial))]
+    for letter, ds in zip(LETTERS[1:], hairs):
+        centres, dens, upper = histogram(ds["h_over_lc"].values, plotting["bins"])
+        name = ds.attrs["dataset"]
+        add(letter, name, "histogram", centres, dens)
+        grid = np.linspace(1e-3, upper, plotting["n_curve_points"])
+        add(letter, name, "lognormal", grid, fit_initial_density(ds, grid))
+        add(letter, name, "model", ds["y_over_lc"].values, ds["pdf_eq3"].values)
+        panels.append((dataset_label(ds), _fit_text(ds)))
+    return FigureData(pd.concat(rows, ignore_index=True), {"panels": panels})
+
+
+def _draw_panel(ax, t: pd.DataFrame, letter: str, title: str, text: str) -> None:
+    """One panel: histogram, initial fit dashed, the model of Eq. 4 (panels B, ...) solid."""
+    h = t[t.curve == "histogram"]
+    w = float(h.x.iloc[1] - h.x.iloc[0]) if len(h) > 1 else 0.1
+    ax.bar(h.x, h.y, width=w, color="0.7", edgecolor="white", lw=0.3, label="heights (histogram)")
+    ln = t[t.curve == "lognormal"]
+    ax.plot(ln.x, ln.y, "k--", lw=1.0, label=r"initial fit $\mathcal{LN}_{\mu,\sigma}$")
+    if letter == "A":
+        ax.set_xlabel(r"$h_0/\ell_c$")
+    else:
+        m = t[t.curve == "model"]
+        ax.plot(m.x, m.y, color="C3", lw=1.3, label="model (Eq. 4)")
+        ax.set_xlabel(r"$h/\ell_c$")
+    ax.text(0.97, 0.95, text, transform=ax.transAxes, ha="right", va="top", fontsize=7, linespacing=1.3)
+    ax.set_title(title, fontsize=7, loc="right")
+    ax.set_xlim(0.0, float(h.x.max() + w))
+    ax.set_ylim(0.0, None)
+    ax.set_ylabel("probability density")
+    style.panel_label(ax, letter)
+
+
+def plot(data: FigureData, plotting: dict):
+    """Panels A (drops) and B, C, ... (one per hair pattern) on a grid two panels wide."""
+    table, panels = data.table, data.drawn["panels"]
+    n = len(panels)
+    ncols = 2
+    nrows = (n + ncols - 1) // ncols
+    fig, axes = style.figure(plotting, aspect=0.36 * nrows + 0.05, width_columns=2.0 / 1.3, nrows=nrows, ncols=ncols, squeeze=False)
+    axes = axes.ravel()
+    for k, ax in enumerate(axes):
+        if k >= n:
+            ax.set_visible(False)
+            continue
+        letter = LETTERS[k]
+        _draw_panel(ax, table[table.panel == letter], letter, *panels[k])
+    handles, labels = axes[1 if n > 1 else 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside upper center", ncols=3, frameon=False)
+    return fig
