@@ -16,8 +16,8 @@ import argparse
 import json
 import math
 
-from . import model, params, stats
-from .measurements import read_heights
+from .. import model, params, stats
+from ..measurements import read_heights
 
 # Paper defaults: VPS-8 on the R = 63.6 mm cylinder at Omega1 = 400 rpm (Materials and Methods, Fig. 4).
 DEFAULTS = {"rho": 1070.0, "gamma": 0.021, "R": 0.0636, "omega1": 400.0}
