@@ -6,7 +6,7 @@ header and the log. Use `python -m rtgel compare` for an exit code.
 
 from pathlib import Path
 
-from rtgel.archive import Tolerances, compare
+from rtgel.compare import Tolerances, compare
 from rtgel.datasets import atomic_path
 
 tol = Tolerances.from_config(snakemake.params.tolerances)

@@ -16,7 +16,9 @@ import xarray as xr
 import yaml
 
 from rtgel import archive
-from rtgel.archive import Tolerances, compare, compare_main, verify_archive, verify_main, write_archive
+from rtgel.archive import verify_archive, write_archive
+from rtgel.cli.archive import compare_main, verify_main
+from rtgel.compare import Tolerances, compare, compare_variable
 from rtgel.datasets import write_dataset
 
 CONFIG = {"shapes": {"h0_over_lc": [0.5, 1.0]}, "archive": {"name": "test", "compare": {"rtol": 1e-6, "atol": 1e-10}}}
@@ -271,10 +273,10 @@ def test_unreadable_inputs_give_exit_code_2(tmp_path, capsys):
 def test_nan_on_one_side_differs_nan_on_both_agrees():
     a = xr.DataArray([1.0, np.nan, np.nan, np.inf, np.inf], dims="x", coords={"x": [0, 1, 2, 3, 4]})
     b = xr.DataArray([1.0, np.nan, 2.0, np.inf, 5.0], dims="x", coords={"x": [0, 1, 2, 3, 4]})
-    row = archive.compare_variable("d", "v", a, b, Tolerances())
+    row = compare_variable("d", "v", a, b, Tolerances())
     assert row.status == "values differ" and "2 NaN or infinite on one side only" in row.note
     assert row.max_abs == 0
-    assert archive.compare_variable("d", "v", a, a.copy(), Tolerances()).ok
+    assert compare_variable("d", "v", a, a.copy(), Tolerances()).ok
 
 
 def test_table_with_empty_text_cells_agrees_with_itself(tmp_path):

@@ -19,7 +19,8 @@ import pytest
 import yaml
 
 from conftest import run_snakemake, tiny_config
-from rtgel.archive import ResultSet, Tolerances, compare_result_sets, is_dataset_path, verify_archive
+from rtgel.archive import ResultSet, is_dataset_path, verify_archive
+from rtgel.compare import Tolerances, compare_result_sets
 from rtgel.datasets import read_dataset
 
 pytestmark = pytest.mark.workflow

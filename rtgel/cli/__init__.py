@@ -1,24 +1,20 @@
 """Command line of rtgel: `python -m rtgel <command> ...`, one argparse subcommand per module.
 
-Subcommands live in modules named ``rtgel.cli_<name>.py``, each defining ``register(subparsers)``
-that adds its parser and sets ``func`` (called with the parsed arguments, returning an exit code).
-They are discovered here, so adding a command (e.g. ``verify``, ``compare``) needs no edit to this file.
+Every command-line parser of the package lives here: `fit-hairs` (rtgel.cli.fit), `verify` and
+`compare` (rtgel.cli.archive). Each module defines ``register(subparsers)``, which adds its parsers
+and sets ``func`` (called with the parsed arguments, returning the exit code).
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
-import pkgutil
 import sys
 
 import rtgel
 
+from . import archive, fit
 
-def command_modules():
-    """The ``rtgel.cli_*`` modules, in name order."""
-    names = sorted(m.name for m in pkgutil.iter_modules(rtgel.__path__) if m.name.startswith("cli_"))
-    return [importlib.import_module(f"rtgel.{n}") for n in names]
+COMMAND_MODULES = (archive, fit)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -26,8 +22,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"rtgel {rtgel.__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for mod in command_modules():
-        mod.register(sub)
+    for module in COMMAND_MODULES:
+        module.register(sub)
     return parser
 
 

@@ -1,4 +1,4 @@
-# Archive the run's datasets with a manifest, and compare them with a reference (rtgel.archive).
+# Archive the run's datasets with a manifest, and compare them with a reference (rtgel.archive, rtgel.compare).
 # Included last, so dataset_targets() (rules/common.smk) sees every rule of the other stages.
 
 

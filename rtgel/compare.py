@@ -1,0 +1,242 @@
+"""Compare two result sets (archives or results folders) dataset by dataset, variable by variable.
+
+Each variable is compared on the coordinates both sides share (float coordinates rounded to 12
+significant digits, so grids built differently still meet); the report gives the largest absolute
+and relative differences against tolerances, as a Markdown report or a CSV table.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .archive import ResultSet, load_result_set
+
+#: Default tolerances of `compare`: |a - b| <= atol + rtol * max(|a|, |b|).
+DEFAULT_RTOL = 1e-6
+DEFAULT_ATOL = 1e-10
+
+
+
+@dataclass
+class Tolerances:
+    """|a - b| <= atol + rtol * max(|a|, |b|) passes; `variables` overrides per variable."""
+
+    rtol: float = DEFAULT_RTOL
+    atol: float = DEFAULT_ATOL
+    variables: dict = field(default_factory=dict)
+
+    @classmethod
+    def from_config(cls, section: dict | None, rtol=None, atol=None) -> "Tolerances":
+        """From a config's archive.compare section; `rtol`/`atol` (the command line) override it."""
+        section = section or {}
+        return cls(
+            rtol=float(rtol if rtol is not None else section.get("rtol", DEFAULT_RTOL)),
+            atol=float(atol if atol is not None else section.get("atol", DEFAULT_ATOL)),
+            variables=dict(section.get("variables") or {}),
+        )
+
+    def for_variable(self, dataset: str, variable: str) -> tuple[float, float]:
+        """Tolerances of one variable: an entry 'dataset:variable' wins over 'variable'."""
+        entry = self.variables.get(f"{dataset}:{variable}", self.variables.get(variable, {}))
+        return float(entry.get("rtol", self.rtol)), float(entry.get("atol", self.atol))
+
+
+@dataclass
+class Row:
+    """One line of a comparison: a variable of a dataset, or a dataset present on one side only."""
+
+    dataset: str
+    variable: str
+    status: str  # "ok" or what differs
+    compared: int = 0
+    max_abs: float = math.nan
+    max_rel: float = math.nan
+    at: str = ""
+    rtol: float = math.nan
+    atol: float = math.nan
+    note: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+FIELDS = ("dataset", "variable", "status", "compared", "max_abs", "max_rel", "at", "rtol", "atol", "note")
+
+
+def _round_coords(da):
+    """Float index coordinates rounded to 12 significant digits, so grids built differently still meet."""
+    for dim in da.dims:
+        if dim in da.indexes and np.issubdtype(da[dim].dtype, np.floating):
+            values = np.array([float(f"{v:.12g}") for v in da[dim].values])
+            da = da.assign_coords({dim: values})
+    return da
+
+
+def compare_variable(dataset: str, name: str, a, b, tol: Tolerances) -> Row:
+    """Compare one variable of two datasets on the coordinates they share (inner join)."""
+    import xarray as xr
+
+    rtol, atol = tol.for_variable(dataset, name)
+    row = Row(dataset, name, "ok", rtol=rtol, atol=atol)
+    if set(a.dims) != set(b.dims):
+        row.status, row.note = "dims differ", f"A{tuple(a.dims)} B{tuple(b.dims)}"
+        return row
+    b = b.transpose(*a.dims)
+    unindexed = [d for d in a.dims if d not in a.indexes or d not in b.indexes]
+    sized = [f"{d}: {a.sizes[d]}/{b.sizes[d]}" for d in unindexed if a.sizes[d] != b.sizes[d]]
+    if sized:
+        row.status, row.note = "shape differs", "; ".join(sized)
+        return row
+    a, b = _round_coords(a), _round_coords(b)
+    try:
+        a2, b2 = xr.align(a, b, join="inner")
+    except ValueError as exc:
+        row.status, row.note = "not alignable", str(exc)
+        return row
+    notes = [
+        f"{d}: {a2.sizes[d]} shared of {a.sizes[d]}/{b.sizes[d]}"
+        for d in a.dims
+        if a2.sizes[d] != a.sizes[d] or a2.sizes[d] != b.sizes[d]
+    ]
+    if notes:
+        row.status = "coords differ"
+        row.note = "; ".join(notes)
+    row.compared = int(a2.size)
+    if row.compared == 0:
+        return row
+    av, bv = np.asarray(a2.values), np.asarray(b2.values)
+    numeric = all(np.issubdtype(v.dtype, np.number) or v.dtype == bool for v in (av, bv))
+    if not numeric:
+        import pandas as pd
+
+        unequal = (av != bv) & ~(pd.isna(av) & pd.isna(bv))  # an empty cell on both sides agrees
+        if unequal.any():
+            row.status = "values differ" if row.status == "ok" else row.status
+            row.note = "; ".join(filter(None, [row.note, f"{int(unequal.sum())} of {unequal.size} values unequal"]))
+            row.at = _where(a2, np.argmax(unequal))
+        return row
+    av, bv = av.astype(float), bv.astype(float)
+    # NaN or the same infinity on both sides agrees; a non-finite value on one side only does not
+    same = (np.isnan(av) & np.isnan(bv)) | (np.isinf(av) & (av == bv))
+    one_nan = ~same & ~(np.isfinite(av) & np.isfinite(bv))
+    finite = ~same & ~one_nan
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        diff = np.where(finite, np.abs(av - bv), 0.0)
+        scale = np.where(finite, np.maximum(np.abs(av), np.abs(bv)), 0.0)
+        rel = np.where(scale > 0, diff / np.where(scale > 0, scale, 1.0), 0.0)
+    row.max_abs = float(diff.max())
+    row.max_rel = float(rel.max())
+    row.at = _where(a2, int(np.argmax(diff))) if row.max_abs > 0 else ""
+    with np.errstate(over="ignore", invalid="ignore"):
+        bad = (diff > atol + rtol * scale) | one_nan
+    if bad.any():
+        if row.status == "ok":
+            row.status = "values differ"
+        extra = f"{int(bad.sum())} of {bad.size} values beyond tolerance"
+        if one_nan.any():
+            extra += f", {int(one_nan.sum())} NaN or infinite on one side only"
+        row.note = "; ".join(filter(None, [row.note, extra]))
+    return row
+
+
+def _where(da, flat_index: int) -> str:
+    """The coordinates of a flat position, e.g. 'h0_over_lc=1, alpha=0.3'."""
+    if da.ndim == 0:
+        return ""
+    idx = np.unravel_index(flat_index, da.shape)
+    parts = []
+    for dim, i in zip(da.dims, idx):
+        value = da[dim].values[i] if dim in da.coords else i
+        parts.append(f"{dim}={value:.6g}" if isinstance(value, (float, np.floating)) else f"{dim}={value}")
+    return ", ".join(parts)
+
+
+def _variables(ds) -> list[str]:
+    """Data variables and the coordinates that are not indexes (those are compared by aligning)."""
+    return sorted(list(ds.data_vars) + [c for c in ds.coords if c not in ds.indexes])
+
+
+def compare_result_sets(a: ResultSet, b: ResultSet, tol: Tolerances) -> list[Row]:
+    """One Row per variable of every dataset, and one per dataset or variable found on one side only."""
+    rows = []
+    for key in sorted(set(a.datasets) | set(b.datasets)):
+        if key not in b.datasets:
+            rows.append(Row(key, "*", "only in A"))
+            continue
+        if key not in a.datasets:
+            rows.append(Row(key, "*", "only in B"))
+            continue
+        da, db = a.datasets[key], b.datasets[key]
+        va, vb = _variables(da), _variables(db)
+        for name in sorted(set(va) | set(vb)):
+            if name not in vb:
+                rows.append(Row(key, name, "only in A"))
+            elif name not in va:
+                rows.append(Row(key, name, "only in B"))
+            else:
+                rows.append(compare_variable(key, name, da[name], db[name], tol))
+    return rows
+
+
+def _fmt(x) -> str:
+    if isinstance(x, float):
+        return "" if math.isnan(x) else f"{x:.3g}"
+    return str(x)
+
+
+def format_csv(rows: list[Row]) -> str:
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(FIELDS)
+    for r in rows:
+        writer.writerow([repr(v) if isinstance(v, float) and not math.isnan(v) else _fmt(v) for v in (getattr(r, f) for f in FIELDS)])
+    return out.getvalue()
+
+
+def _provenance(rs: ResultSet) -> str:
+    m = rs.manifest
+    if not m:
+        return "results folder"
+    sw, git = m["software"], m["git"]
+    dirty = ", dirty" if git.get("dirty") else ""
+    return (
+        f"archive {m['name']!r}, rtgel {m['rtgel_version']}, commit {str(git.get('commit'))[:12]}{dirty}, "
+        f"ngsolve {sw.get('ngsolve')}, numpy {sw.get('numpy')}, Python {sw.get('python')}, {sw.get('platform')}"
+    )
+
+
+def format_markdown(a: ResultSet, b: ResultSet, rows: list[Row], tol: Tolerances) -> str:
+    failed = [r for r in rows if not r.ok]
+    verdict = "PASS: every variable agrees within tolerance" if not failed else f"FAIL: {len(failed)} of {len(rows)} rows differ"
+    lines = [
+        "# Comparison of result sets",
+        "",
+        f"- A: `{a.label}` ({_provenance(a)})",
+        f"- B: `{b.label}` ({_provenance(b)})",
+        f"- tolerance: |a - b| <= atol + rtol max(|a|, |b|), rtol = {tol.rtol:g}, atol = {tol.atol:g}"
+        + (f", overrides for {sorted(tol.variables)}" if tol.variables else ""),
+        f"- {verdict}",
+        "",
+        "| " + " | ".join(FIELDS) + " |",
+        "|" + "|".join("---" for _ in FIELDS) + "|",
+    ]
+    for r in rows:
+        cells = [_fmt(getattr(r, f)).replace("|", "\\|") for f in FIELDS]
+        if not r.ok:
+            cells[2] = f"**{cells[2]}**"
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def compare(a, b, tol: Tolerances | None = None) -> tuple[list[Row], str, str]:
+    """Compare two archives or results folders: (rows, Markdown report, CSV table)."""
+    tol = tol or Tolerances()
+    ra, rb = load_result_set(a), load_result_set(b)
+    rows = compare_result_sets(ra, rb, tol)
+    return rows, format_markdown(ra, rb, rows, tol), format_csv(rows)
