@@ -77,7 +77,7 @@ synthetic:
 fit:
   initial: synthetic_initial      # drop set giving mu, sigma to the G fits: synthetic_initial, a measurement
                                   # of kind drops, or paper (mu = 0.034, sigma = 0.36)
-  cut_at_stability_limit: true    # truncate the log-normal at the stability limit (PHYSICS.md)
+  cut_at_stability_limit: true    # truncate the log-normal at the stability limit (docs/physics.md)
   beta_source: shapes             # beta of the G fits: shapes (centroid, Eq. 2), fem (least squares of
                                   # Eq. 3 to the FEM curves) or value (beta_value)
   beta_value: 0.29
@@ -103,7 +103,6 @@ measurements: []
 # Lengths in l_c; alpha dimensionless.
 fem:
   film_height: 0.05                  # film below the drops (l_c), paper Materials and Methods
-  cell_radius: 4.442882938158366     # pi*sqrt(2) l_c: half the lattice wavelength 2 pi sqrt(2) l_c
   mesh:
     maxh_rel: 0.15                   # element size in the drop, relative to h0
     maxh_max: 0.25                   # cap on any element size (l_c)
@@ -115,8 +114,7 @@ fem:
     order: 2                         # displacement order (pressure order - 1), geometry curving order
     # root zone r <= root_zone_r h0, z <= root_zone_z h0 (the hair's root above the bonded film, where the
     # strain concentrates at large alpha): elements of refine_root_zone times the drop's size (>= root_zone_hmin).
-    # Off (0) by default: 0.8 / 0.3 / 0.25 brings h0 = 1 at alpha = 12 from 1.9% to 0.4% of the extrapolated
-    # lambda, but its continuation then stops near alpha = 13.6 instead of 20 (see rtgel.cell).
+    # Off (0) by default: it refines lambda at large alpha but shortens the continuation (see rtgel.cell).
     root_zone_r: 0.0
     root_zone_z: 0.0
     refine_root_zone: 1.0
@@ -124,27 +122,13 @@ fem:
   alpha_max: 20.0                    # requested alphas 0, alpha_step, ..., alpha_max
   alpha_step: 0.25
   save_alpha: [2.0, 4.0, 6.0, 8.0, 10.0, 12.0]   # alphas at which the deformed mesh and 2W/G are saved
-  continuation:
-    initial_step: 0.25               # first load step in alpha
-    max_step: 1.0
-    grow: 1.6                        # step factor after an easy step
-    shrink: 0.5                      # step factor after a failed step
-    easy_iterations: 3               # Newton iterations that count as an easy step
-    switch_slope: 2.0                # d(lambda)/d(alpha) above which the tip displacement is controlled
-    max_tip_step: 0.1                # largest tip step under displacement control (in h0)
-    max_lambda: 30.0                 # stop beyond this stretch
-    max_steps: 2000
-    control: tip                     # displacement controlled past load maxima: tip | work
-    max_descent: 1.0                 # past a load maximum, stop once alpha falls this far below it
-  newton:
-    atol: 1.0e-9                     # absolute residual tolerance (G = 1, lengths in l_c)
-    rtol: 1.0e-11                    # relative to the load vector
-    max_iterations: 6                # factorisations per solve
-    max_chord_iterations: 20         # extra iterations that reuse a factorisation
-    reuse_contraction: 0.2           # keep a factorisation while the residual drops at least this much
+  # Solver settings: overrides of the defaults of rtgel.fem.newton.NewtonSettings and
+  # rtgel.fem.continuation.ContinuationSettings, where each is documented (empty: the defaults).
+  # e.g. continuation: {control: work}, newton: {max_iterations: 8}
+  continuation: {}
+  newton: {}
   threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)
 
-# Plot settings (changing them reruns only figures).
 # FEM runs of given drops for the figures (mesh and solver settings from fem above).
 figures:
   drop_to_hair:                   # Fig. 1A analogue: drops at Omega1 and the hairs they become at Omega2

@@ -8,7 +8,7 @@ rule archive:
     output:
         archive_path(),
     log:
-        f"{RESULTS}/logs/archive.log",
+        f"{LOGS}/archive.log",
     params:
         name=config["archive"]["name"],
         config=archived_config(),
@@ -21,10 +21,10 @@ rule compare_reference:
         archive=archive_path(),
         reference=reference_archive,
     output:
-        report=f"{RESULTS}/compare/{config['archive']['name']}_vs_reference.md",
-        table=f"{RESULTS}/compare/{config['archive']['name']}_vs_reference.csv",
+        report=f"{COMPARE}/{config['archive']['name']}_vs_reference.md",
+        table=f"{COMPARE}/{config['archive']['name']}_vs_reference.csv",
     log:
-        f"{RESULTS}/logs/compare_reference.log",
+        f"{LOGS}/compare_reference.log",
     params:
         tolerances=config["archive"]["compare"],
     script:

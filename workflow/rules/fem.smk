@@ -1,34 +1,75 @@
-# Finite elements (paper Figs. 2-3): one job per seed drop, then one dataset of the family.
+# Finite elements (paper Figs. 2-3): one job per seed drop, then one dataset of the family; and the
+# FEM runs of the given drops that Figs. 1A and 2B-C draw.
+
+
+wildcard_constraints:
+    key="h[0-9.e+-]+|limit",
 
 
 rule fem:
     input:
-        shapes=f"{RESULTS}/shapes/shapes.nc",
+        shapes=SHAPES,
     output:
-        f"{RESULTS}/fem/curves/{{key}}.nc",
+        f"{FEM_CURVES}/{{key}}.nc",
     log:
-        f"{RESULTS}/logs/fem/{{key}}.log",
-    wildcard_constraints:
-        key="h[0-9.e+-]+|limit",
+        f"{LOGS}/fem/{{key}}.log",
+    params:
+        fem=config["fem"],
     threads: config["fem"]["threads"]
     resources:
         mem_mb=1000,
         runtime=30,
-    params:
-        fem=config["fem"],
     script:
         "../../scripts/fem_curve.py"
 
 
 rule fem_collect:
     input:
-        curves=expand(f"{RESULTS}/fem/curves/{{key}}.nc", key=fem_keys()),
-        shapes=f"{RESULTS}/shapes/shapes.nc",
+        curves=expand(f"{FEM_CURVES}/{{key}}.nc", key=shape_keys(config["shapes"])),
+        shapes=SHAPES,
     output:
-        f"{RESULTS}/fem/lambda_alpha.nc",
+        FEM_DATASET,
     log:
-        f"{RESULTS}/logs/fem_collect.log",
+        f"{LOGS}/fem_collect.log",
     params:
         fem=config["fem"],
     script:
         "../../scripts/fem_collect.py"
+
+
+rule fem_figure_drop_to_hair:
+    input:
+        fit=f"{FITS}/G_{config['figures']['drop_to_hair']['G_from']}.nc",
+    output:
+        f"{FEM_FIGURES}/drop_to_hair.nc",
+    log:
+        f"{LOGS}/fem_figure_drop_to_hair.log",
+    params:
+        figure=config["figures"]["drop_to_hair"],
+        experiment=experiment_params(config, config["figures"]["drop_to_hair"]["experiment"]),
+        fem=fem_settings(),
+        shapes=shape_settings(),
+    threads: config["fem"]["threads"]
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    script:
+        "../../scripts/fem_figure_drop_to_hair.py"
+
+
+rule fem_figure_stretching:
+    output:
+        f"{FEM_FIGURES}/stretching.nc",
+    log:
+        f"{LOGS}/fem_figure_stretching.log",
+    params:
+        figure=config["figures"]["stretching"],
+        experiment=experiment_params(config, config["figures"]["stretching"]["experiment"]),
+        fem=fem_settings(),
+        shapes=shape_settings(),
+    threads: config["fem"]["threads"]
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    script:
+        "../../scripts/fem_figure_stretching.py"

@@ -1,6 +1,6 @@
-# One rule per figure; FIGURES lists them for the `figures` target.
+# One rule per figure; FIGURE_NAMES lists them for the `figures` target.
 
-FIGURES = [
+FIGURE_NAMES = [
     "shape_family",
     "instability",
     "lambda_alpha",
@@ -10,16 +10,21 @@ FIGURES = [
     "evolution",
 ]
 if config["fit"]["use_fem"]:
-    FIGURES.append("fem_vs_model")
+    FIGURE_NAMES.append("fem_vs_model")
+
+
+def figure_targets():
+    """Every figure the workflow renders, as PDF and PNG."""
+    return expand(f"{FIGURES}/{{name}}.{{ext}}", name=FIGURE_NAMES, ext=["pdf", "png"])
 
 
 rule figure_shape_family:
     input:
-        shapes=f"{RESULTS}/shapes/shapes.nc",
+        shapes=SHAPES,
     output:
         **figure_outputs("shape_family"),
     log:
-        f"{RESULTS}/logs/figure_shape_family.log",
+        f"{LOGS}/figure_shape_family.log",
     params:
         plotting=figure_plotting("shape_family"),
     script:
@@ -28,11 +33,11 @@ rule figure_shape_family:
 
 rule figure_instability:
     input:
-        sweep=f"{RESULTS}/shapes/instability.nc",
+        sweep=f"{SHAPES_DIR}/instability.nc",
     output:
         **figure_outputs("instability"),
     log:
-        f"{RESULTS}/logs/figure_instability.log",
+        f"{LOGS}/figure_instability.log",
     params:
         plotting=figure_plotting("instability"),
     script:
@@ -41,64 +46,26 @@ rule figure_instability:
 
 rule figure_lambda_alpha:
     input:
-        fem=f"{RESULTS}/fem/lambda_alpha.nc",
-        shapes=f"{RESULTS}/shapes/shapes.nc",
-        measured=lambda_alpha_measured(),
+        fem=FEM_DATASET,
+        shapes=SHAPES,
+        measured=figure_measured("lambda_alpha"),
     output:
         **figure_outputs("lambda_alpha"),
     log:
-        f"{RESULTS}/logs/figure_lambda_alpha.log",
+        f"{LOGS}/figure_lambda_alpha.log",
     params:
         plotting=figure_plotting("lambda_alpha"),
     script:
         "../../scripts/figure_lambda_alpha.py"
 
 
-rule fem_figure_drop_to_hair:
-    input:
-        fit=f"{RESULTS}/fits/G_{config['figures']['drop_to_hair']['G_from']}.nc",
-    output:
-        f"{RESULTS}/fem/figures/drop_to_hair.nc",
-    log:
-        f"{RESULTS}/logs/fem_figure_drop_to_hair.log",
-    threads: config["fem"]["threads"]
-    resources:
-        mem_mb=1000,
-        runtime=30,
-    params:
-        figure=config["figures"]["drop_to_hair"],
-        experiment=experiment_params(config["figures"]["drop_to_hair"]["experiment"]),
-        fem=fem_settings(),
-        shapes=shape_settings(),
-    script:
-        "../../scripts/fem_figure_drops.py"
-
-
-rule fem_figure_stretching:
-    output:
-        f"{RESULTS}/fem/figures/stretching.nc",
-    log:
-        f"{RESULTS}/logs/fem_figure_stretching.log",
-    threads: config["fem"]["threads"]
-    resources:
-        mem_mb=1000,
-        runtime=30,
-    params:
-        figure=config["figures"]["stretching"],
-        experiment=experiment_params(config["figures"]["stretching"]["experiment"]),
-        fem=fem_settings(),
-        shapes=shape_settings(),
-    script:
-        "../../scripts/fem_figure_drops.py"
-
-
 rule figure_drop_to_hair:
     input:
-        drops=f"{RESULTS}/fem/figures/drop_to_hair.nc",
+        drops=f"{FEM_FIGURES}/drop_to_hair.nc",
     output:
         **figure_outputs("drop_to_hair"),
     log:
-        f"{RESULTS}/logs/figure_drop_to_hair.log",
+        f"{LOGS}/figure_drop_to_hair.log",
     params:
         plotting=figure_plotting("drop_to_hair"),
     script:
@@ -107,12 +74,12 @@ rule figure_drop_to_hair:
 
 rule figure_stretching:
     input:
-        drops=f"{RESULTS}/fem/figures/stretching.nc",
-        measured=stretching_measured(),
+        drops=f"{FEM_FIGURES}/stretching.nc",
+        measured=figure_measured("stretching"),
     output:
         **figure_outputs("stretching"),
     log:
-        f"{RESULTS}/logs/figure_stretching.log",
+        f"{LOGS}/figure_stretching.log",
     params:
         plotting=figure_plotting("stretching"),
     script:
@@ -121,12 +88,12 @@ rule figure_stretching:
 
 rule figure_hairs:
     input:
-        initial=f"{RESULTS}/fits/initial_{initial_drop_set()}.nc",
-        hairs=expand(f"{RESULTS}/fits/G_{{dataset}}.nc", dataset=hair_sets()),
+        initial=f"{FITS}/initial_{initial_drop_set()}.nc",
+        hairs=expand(f"{FITS}/G_{{dataset}}.nc", dataset=hair_sets(config)),
     output:
         **figure_outputs("hairs"),
     log:
-        f"{RESULTS}/logs/figure_hairs.log",
+        f"{LOGS}/figure_hairs.log",
     params:
         plotting=figure_plotting("hairs"),
     script:
@@ -135,12 +102,12 @@ rule figure_hairs:
 
 rule figure_evolution:
     input:
-        initial=f"{RESULTS}/fits/initial_{initial_drop_set()}.nc",
-        beta=f"{RESULTS}/fits/beta.nc",
+        initial=f"{FITS}/initial_{initial_drop_set()}.nc",
+        beta=f"{FITS}/beta.nc",
     output:
         **figure_outputs("evolution"),
     log:
-        f"{RESULTS}/logs/figure_evolution.log",
+        f"{LOGS}/figure_evolution.log",
     params:
         beta_source=config["fit"]["beta_source"],
         beta_value=config["fit"]["beta_value"],
@@ -151,11 +118,11 @@ rule figure_evolution:
 
 rule figure_fem_vs_model:
     input:
-        fit=f"{RESULTS}/fits/G_{config['plotting']['fem_vs_model']['dataset']}.nc",
+        fit=f"{FITS}/G_{config['plotting']['fem_vs_model']['dataset']}.nc",
     output:
         **figure_outputs("fem_vs_model"),
     log:
-        f"{RESULTS}/logs/figure_fem_vs_model.log",
+        f"{LOGS}/figure_fem_vs_model.log",
     params:
         plotting=figure_plotting("fem_vs_model"),
     script:

@@ -8,7 +8,7 @@ wildcard_constraints:
 
 rule synthetic_data:
     input:
-        shapes=f"{RESULTS}/shapes/shapes.nc",
+        shapes=SHAPES,
     output:
         csv=expand(
             f"{SYNTHETIC}/synthetic_{{name}}.csv",
@@ -16,7 +16,7 @@ rule synthetic_data:
         ),
         nc=f"{SYNTHETIC}/synthetic.nc",
     log:
-        f"{RESULTS}/logs/synthetic_data.log",
+        f"{LOGS}/synthetic_data.log",
     params:
         synthetic=config["synthetic"],
     script:
@@ -26,12 +26,12 @@ rule synthetic_data:
 rule fit_initial:
     input:
         heights=heights_input,
-        shapes=f"{RESULTS}/shapes/shapes.nc",
+        shapes=SHAPES,
     output:
         nc=f"{FITS}/initial_{{dataset}}.nc",
         csv=f"{FITS}/initial_{{dataset}}.csv",
     log:
-        f"{RESULTS}/logs/fit_initial_{{dataset}}.log",
+        f"{LOGS}/fit_initial_{{dataset}}.log",
     params:
         spec=spec_param,
         experiment=experiment_param,
@@ -42,14 +42,14 @@ rule fit_initial:
 
 rule fit_beta:
     input:
-        shapes=f"{RESULTS}/shapes/shapes.nc",
+        shapes=SHAPES,
         initial=initial_fit_file(config["fit"]["initial"]),
         fem=fem_input(),
     output:
         nc=f"{FITS}/beta.nc",
         csv=f"{FITS}/beta.csv",
     log:
-        f"{RESULTS}/logs/fit_beta.log",
+        f"{LOGS}/fit_beta.log",
     params:
         fit=config["fit"],
     script:
@@ -62,7 +62,7 @@ rule fit_beta:
 rule fit_G:
     input:
         heights=heights_input,
-        shapes=f"{RESULTS}/shapes/shapes.nc",
+        shapes=SHAPES,
         beta=f"{FITS}/beta.nc",
         initial=initial_fit_input,
         fem=fem_input,
@@ -70,7 +70,7 @@ rule fit_G:
         nc=f"{FITS}/G_{{dataset}}.nc",
         csv=f"{FITS}/G_{{dataset}}.csv",
     log:
-        f"{RESULTS}/logs/fit_G_{{dataset}}.log",
+        f"{LOGS}/fit_G_{{dataset}}.log",
     params:
         spec=spec_param,
         experiment=experiment_param,
@@ -82,12 +82,12 @@ rule fit_G:
 
 rule fit_summary:
     input:
-        initial=expand(f"{FITS}/initial_{{dataset}}.csv", dataset=drop_sets()),
+        initial=expand(f"{FITS}/initial_{{dataset}}.csv", dataset=drop_sets(config)),
         beta=f"{FITS}/beta.csv",
-        hairs=expand(f"{FITS}/G_{{dataset}}.csv", dataset=hair_sets()),
+        hairs=expand(f"{FITS}/G_{{dataset}}.csv", dataset=hair_sets(config)),
     output:
         f"{FITS}/summary.csv",
     log:
-        f"{RESULTS}/logs/fit_summary.log",
+        f"{LOGS}/fit_summary.log",
     script:
         "../../scripts/fit_summary.py"

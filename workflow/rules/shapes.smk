@@ -3,9 +3,9 @@
 
 rule shapes:
     output:
-        f"{RESULTS}/shapes/shapes.nc",
+        SHAPES,
     log:
-        f"{RESULTS}/logs/shapes.log",
+        f"{LOGS}/shapes.log",
     params:
         shapes=config["shapes"],
     script:
@@ -14,12 +14,12 @@ rule shapes:
 
 rule instability:
     output:
-        table=f"{RESULTS}/shapes/instability.csv",
-        sweep=f"{RESULTS}/shapes/instability.nc",
+        table=f"{SHAPES_DIR}/instability.csv",
+        sweep=f"{SHAPES_DIR}/instability.nc",
     log:
-        f"{RESULTS}/logs/instability.log",
+        f"{LOGS}/instability.log",
     params:
-        experiments={name: experiment_params(name) for name in config["experiments"]},
+        experiments={name: experiment_params(config, name) for name in config["experiments"]},
         instability=config["instability"],
         melts=config["melts"],
         cylinders_R_m=config["cylinders_R_m"],

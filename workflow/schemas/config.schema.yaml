@@ -137,10 +137,10 @@ properties:
   fem:
     type: object
     additionalProperties: false
-    required: [film_height, cell_radius, mesh, alpha_max, alpha_step, save_alpha, continuation, newton, threads]
+    required: [film_height, mesh, alpha_max, alpha_step, save_alpha, threads]
     properties:
       film_height: {$ref: "#/$defs/positive", description: film height below the drops (l_c)}
-      cell_radius: {$ref: "#/$defs/positive", description: unit-cell radius (l_c), pi sqrt(2) in the paper}
+      cell_radius: {$ref: "#/$defs/positive", description: "unit-cell radius (l_c); default rtgel.cell.CELL_RADIUS = pi sqrt(2), half the lattice wavelength"}
       mesh:
         type: object
         additionalProperties: false
@@ -165,8 +165,9 @@ properties:
         items: {type: number, minimum: 0}
       continuation:
         type: object
+        description: overrides of rtgel.fem.continuation.ContinuationSettings (empty - its defaults)
+        default: {}
         additionalProperties: false
-        required: [initial_step, max_step, grow, shrink, easy_iterations, switch_slope, max_tip_step, max_lambda, max_steps, control, max_descent]
         properties:
           initial_step: {$ref: "#/$defs/positive"}
           max_step: {$ref: "#/$defs/positive"}
@@ -181,8 +182,9 @@ properties:
           max_descent: {$ref: "#/$defs/positive"}
       newton:
         type: object
+        description: overrides of rtgel.fem.newton.NewtonSettings (empty - its defaults)
+        default: {}
         additionalProperties: false
-        required: [atol, rtol, max_iterations, max_chord_iterations, reuse_contraction]
         properties:
           atol: {$ref: "#/$defs/positive"}
           rtol: {type: number, minimum: 0}
