@@ -77,14 +77,33 @@ def truth_param(wildcards):
     """For a synthetic pattern, the parameters it was drawn with (alpha~, G, n); else nothing."""
     if not wildcards.dataset.startswith("synthetic_"):
         return {}
-    return config["synthetic"]["patterns"].get(wildcards.dataset[len("synthetic_") :], {})
+    return config["synthetic"]["patterns"].get(
+        wildcards.dataset[len("synthetic_") :], {}
+    )
 
 
 def fem_input(wildcards=None):
     return [FEM_DATASET] if config["fit"]["use_fem"] else []
 
 
-# Figures (rules/figures.smk).
+# Figures (rules/figures.smk): figure_<name> renders each name below, with the settings plotting.<name>.
+
+FIGURE_NAMES = [
+    "shape_family",
+    "instability",
+    "lambda_alpha",
+    "drop_to_hair",
+    "stretching",
+    "hairs",
+    "evolution",
+]
+if config["fit"]["use_fem"]:
+    FIGURE_NAMES.append("fem_vs_model")
+
+
+def figure_targets():
+    """Every figure the workflow renders, as PDF and PNG."""
+    return expand(f"{FIGURES}/{{name}}.{{ext}}", name=FIGURE_NAMES, ext=["pdf", "png"])
 
 
 def figure_plotting(name):

@@ -46,7 +46,9 @@ rule fem_figure_drop_to_hair:
         f"{LOGS}/fem_figure_drop_to_hair.log",
     params:
         figure=config["figures"]["drop_to_hair"],
-        experiment=experiment_params(config, config["figures"]["drop_to_hair"]["experiment"]),
+        experiment=experiment_params(
+            config, config["figures"]["drop_to_hair"]["experiment"]
+        ),
         fem=fem_settings(),
         shapes=shape_settings(),
     threads: config["fem"]["threads"]
@@ -64,7 +66,9 @@ rule fem_figure_stretching:
         f"{LOGS}/fem_figure_stretching.log",
     params:
         figure=config["figures"]["stretching"],
-        experiment=experiment_params(config, config["figures"]["stretching"]["experiment"]),
+        experiment=experiment_params(
+            config, config["figures"]["stretching"]["experiment"]
+        ),
         fem=fem_settings(),
         shapes=shape_settings(),
     threads: config["fem"]["threads"]

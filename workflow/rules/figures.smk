@@ -1,21 +1,4 @@
-# One rule per figure; FIGURE_NAMES lists them for the `figures` target.
-
-FIGURE_NAMES = [
-    "shape_family",
-    "instability",
-    "lambda_alpha",
-    "drop_to_hair",
-    "stretching",
-    "hairs",
-    "evolution",
-]
-if config["fit"]["use_fem"]:
-    FIGURE_NAMES.append("fem_vs_model")
-
-
-def figure_targets():
-    """Every figure the workflow renders, as PDF and PNG."""
-    return expand(f"{FIGURES}/{{name}}.{{ext}}", name=FIGURE_NAMES, ext=["pdf", "png"])
+# One rule per figure; FIGURE_NAMES (rules/common.smk) lists them for the `figures` target.
 
 
 rule figure_shape_family:

@@ -19,7 +19,9 @@ rule instability:
     log:
         f"{LOGS}/instability.log",
     params:
-        experiments={name: experiment_params(config, name) for name in config["experiments"]},
+        experiments={
+            name: experiment_params(config, name) for name in config["experiments"]
+        },
         instability=config["instability"],
         melts=config["melts"],
         cylinders_R_m=config["cylinders_R_m"],
