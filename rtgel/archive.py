@@ -239,6 +239,55 @@ def _safe_member_name(name: str) -> bool:
     return not p.is_absolute() and ".." not in p.parts and name == p.as_posix()
 
 
+def _read_members(path, result: Verification) -> tuple[dict[str, tuple[str, int]], bytes | None]:
+    """SHA-256 and size of every regular member with a safe name, and the manifest's bytes.
+
+    Every member's name goes to `result.members`; one that is no regular file, has an unsafe name or
+    appears twice goes to `result.problems`.
+    """
+    problems = result.problems
+    digests: dict[str, tuple[str, int]] = {}
+    manifest_data = None
+    with tarfile.open(path, mode="r:gz") as tar:
+        for member in tar:
+            name = member.name
+            result.members.append(name)
+            if not member.isfile():
+                problems.append(f"{name}: foreign member (not a regular file)")
+                continue
+            if not _safe_member_name(name):
+                problems.append(f"{name}: unsafe member name")
+                continue
+            if name in digests:
+                problems.append(f"{name}: appears more than once")
+                continue
+            f = tar.extractfile(member)
+            h, size = hashlib.sha256(), 0
+            for block in iter(lambda: f.read(1 << 20), b""):
+                h.update(block)
+                size += len(block)
+                if name == MANIFEST:
+                    manifest_data = (manifest_data or b"") + block
+            digests[name] = (h.hexdigest(), size)
+    return digests, manifest_data
+
+
+def _check_members(files: dict, digests: dict[str, tuple[str, int]], problems: list[str]) -> None:
+    """Every member against its manifest entry: missing, truncated, modified or foreign."""
+    for name, entry in sorted(files.items()):
+        if name not in digests:
+            problems.append(f"{name}: missing member (listed in the manifest)")
+            continue
+        digest, size = digests[name]
+        if size != entry["size"]:
+            kind = "truncated" if size < entry["size"] else "size differs"
+            problems.append(f"{name}: {kind}: {size} bytes, manifest says {entry['size']}")
+        elif digest != entry["sha256"]:
+            problems.append(f"{name}: modified: SHA-256 {digest[:16]}... differs from the manifest's {entry['sha256'][:16]}...")
+    for name in sorted(set(digests) - set(files) - {MANIFEST}):
+        problems.append(f"{name}: foreign member (not in the manifest)")
+
+
 def verify_archive(path) -> Verification:
     """Check an archive: its manifest, and every member's size and SHA-256 against it.
 
@@ -248,30 +297,8 @@ def verify_archive(path) -> Verification:
     path = Path(path)
     result = Verification(path)
     problems = result.problems
-    digests: dict[str, tuple[str, int]] = {}
-    manifest_data = None
     try:
-        with tarfile.open(path, mode="r:gz") as tar:
-            for member in tar:
-                name = member.name
-                result.members.append(name)
-                if not member.isfile():
-                    problems.append(f"{name}: foreign member (not a regular file)")
-                    continue
-                if not _safe_member_name(name):
-                    problems.append(f"{name}: unsafe member name")
-                    continue
-                if name in digests:
-                    problems.append(f"{name}: appears more than once")
-                    continue
-                f = tar.extractfile(member)
-                h, size = hashlib.sha256(), 0
-                for block in iter(lambda: f.read(1 << 20), b""):
-                    h.update(block)
-                    size += len(block)
-                    if name == MANIFEST:
-                        manifest_data = (manifest_data or b"") + block
-                digests[name] = (h.hexdigest(), size)
+        digests, manifest_data = _read_members(path, result)
     except FileNotFoundError:
         problems.append(f"{path}: no such file")
         return result
@@ -291,19 +318,7 @@ def verify_archive(path) -> Verification:
     if files is None:
         return result
     result.manifest = manifest
-
-    for name, entry in sorted(files.items()):
-        if name not in digests:
-            problems.append(f"{name}: missing member (listed in the manifest)")
-            continue
-        digest, size = digests[name]
-        if size != entry["size"]:
-            kind = "truncated" if size < entry["size"] else "size differs"
-            problems.append(f"{name}: {kind}: {size} bytes, manifest says {entry['size']}")
-        elif digest != entry["sha256"]:
-            problems.append(f"{name}: modified: SHA-256 {digest[:16]}... differs from the manifest's {entry['sha256'][:16]}...")
-    for name in sorted(set(digests) - set(files) - {MANIFEST}):
-        problems.append(f"{name}: foreign member (not in the manifest)")
+    _check_members(files, digests, problems)
     return result
 
 

@@ -110,6 +110,13 @@ def compare_variable(dataset: str, name: str, a, b, tol: Tolerances) -> Row:
     row.compared = int(a2.size)
     if row.compared == 0:
         return row
+    _compare_values(row, a2, b2, rtol, atol)
+    return row
+
+
+def _compare_values(row: Row, a2, b2, rtol: float, atol: float) -> None:
+    """Fill `row` with the differences of two aligned variables: unequal entries of text, the largest
+    absolute and relative differences of numbers and the count beyond tolerance."""
     av, bv = np.asarray(a2.values), np.asarray(b2.values)
     numeric = all(np.issubdtype(v.dtype, np.number) or v.dtype == bool for v in (av, bv))
     if not numeric:
@@ -120,7 +127,7 @@ def compare_variable(dataset: str, name: str, a, b, tol: Tolerances) -> Row:
             row.status = "values differ" if row.status == "ok" else row.status
             row.note = "; ".join(filter(None, [row.note, f"{int(unequal.sum())} of {unequal.size} values unequal"]))
             row.at = _where(a2, np.argmax(unequal))
-        return row
+        return
     av, bv = av.astype(float), bv.astype(float)
     # NaN or the same infinity on both sides agrees; a non-finite value on one side only does not
     same = (np.isnan(av) & np.isnan(bv)) | (np.isinf(av) & (av == bv))
@@ -142,7 +149,6 @@ def compare_variable(dataset: str, name: str, a, b, tol: Tolerances) -> Row:
         if one_nan.any():
             extra += f", {int(one_nan.sum())} NaN or infinite on one side only"
         row.note = "; ".join(filter(None, [row.note, extra]))
-    return row
 
 
 def _where(da, flat_index: int) -> str:
