@@ -1,4 +1,4 @@
-"""Archive, verify and compare result sets.
+"""Archive, verify and load result sets.
 
 An archive is a gzip-compressed tar file holding a run's datasets (NetCDF) and tables (CSV), the
 resolved configuration (`config.yaml`) and a manifest (`manifest.json`) with the SHA-256 and size of
@@ -8,25 +8,18 @@ archive: members are sorted and carry fixed times, modes and owners, the gzip he
 no file name, and nothing inside records when the archive was made.
 
 Verification recomputes every checksum and checks the manifest against the members, so a modified,
-truncated, removed or foreign member is named. Comparison lines up two result sets (archives or
-results folders) dataset by dataset and variable by variable on their shared coordinates, and
-reports the largest absolute and relative differences against tolerances.
-
-Command line (`python -m rtgel verify|compare ...`): see `verify_main` and `compare_main`.
+truncated, removed or foreign member is named. A result set (an archive, verified first, or a
+results folder) loads as one xarray Dataset per file; rtgel.compare compares two of them.
 """
 
 from __future__ import annotations
 
-import argparse
-import csv
 import gzip
 import hashlib
 import io
 import json
-import math
 import platform
 import subprocess
-import sys
 import tarfile
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
@@ -51,11 +44,6 @@ EXCLUDED_DIRS = ("figures", "logs", "archive", "compare", "report")
 #: Time stamp of every member (1 January 2021, the paper's year), so archives do not depend on when
 #: the files were written.
 MEMBER_MTIME = 1609459200
-#: Default tolerances of `compare`: |a - b| <= atol + rtol * max(|a|, |b|).
-DEFAULT_RTOL = 1e-6
-DEFAULT_ATOL = 1e-10
-
-EXIT_OK, EXIT_DIFFERENT, EXIT_ERROR = 0, 1, 2
 
 
 class ArchiveError(Exception):
@@ -251,6 +239,55 @@ def _safe_member_name(name: str) -> bool:
     return not p.is_absolute() and ".." not in p.parts and name == p.as_posix()
 
 
+def _read_members(path, result: Verification) -> tuple[dict[str, tuple[str, int]], bytes | None]:
+    """SHA-256 and size of every regular member with a safe name, and the manifest's bytes.
+
+    Every member's name goes to `result.members`; one that is no regular file, has an unsafe name or
+    appears twice goes to `result.problems`.
+    """
+    problems = result.problems
+    digests: dict[str, tuple[str, int]] = {}
+    manifest_data = None
+    with tarfile.open(path, mode="r:gz") as tar:
+        for member in tar:
+            name = member.name
+            result.members.append(name)
+            if not member.isfile():
+                problems.append(f"{name}: foreign member (not a regular file)")
+                continue
+            if not _safe_member_name(name):
+                problems.append(f"{name}: unsafe member name")
+                continue
+            if name in digests:
+                problems.append(f"{name}: appears more than once")
+                continue
+            f = tar.extractfile(member)
+            h, size = hashlib.sha256(), 0
+            for block in iter(lambda: f.read(1 << 20), b""):
+                h.update(block)
+                size += len(block)
+                if name == MANIFEST:
+                    manifest_data = (manifest_data or b"") + block
+            digests[name] = (h.hexdigest(), size)
+    return digests, manifest_data
+
+
+def _check_members(files: dict, digests: dict[str, tuple[str, int]], problems: list[str]) -> None:
+    """Every member against its manifest entry: missing, truncated, modified or foreign."""
+    for name, entry in sorted(files.items()):
+        if name not in digests:
+            problems.append(f"{name}: missing member (listed in the manifest)")
+            continue
+        digest, size = digests[name]
+        if size != entry["size"]:
+            kind = "truncated" if size < entry["size"] else "size differs"
+            problems.append(f"{name}: {kind}: {size} bytes, manifest says {entry['size']}")
+        elif digest != entry["sha256"]:
+            problems.append(f"{name}: modified: SHA-256 {digest[:16]}... differs from the manifest's {entry['sha256'][:16]}...")
+    for name in sorted(set(digests) - set(files) - {MANIFEST}):
+        problems.append(f"{name}: foreign member (not in the manifest)")
+
+
 def verify_archive(path) -> Verification:
     """Check an archive: its manifest, and every member's size and SHA-256 against it.
 
@@ -260,30 +297,8 @@ def verify_archive(path) -> Verification:
     path = Path(path)
     result = Verification(path)
     problems = result.problems
-    digests: dict[str, tuple[str, int]] = {}
-    manifest_data = None
     try:
-        with tarfile.open(path, mode="r:gz") as tar:
-            for member in tar:
-                name = member.name
-                result.members.append(name)
-                if not member.isfile():
-                    problems.append(f"{name}: foreign member (not a regular file)")
-                    continue
-                if not _safe_member_name(name):
-                    problems.append(f"{name}: unsafe member name")
-                    continue
-                if name in digests:
-                    problems.append(f"{name}: appears more than once")
-                    continue
-                f = tar.extractfile(member)
-                h, size = hashlib.sha256(), 0
-                for block in iter(lambda: f.read(1 << 20), b""):
-                    h.update(block)
-                    size += len(block)
-                    if name == MANIFEST:
-                        manifest_data = (manifest_data or b"") + block
-                digests[name] = (h.hexdigest(), size)
+        digests, manifest_data = _read_members(path, result)
     except FileNotFoundError:
         problems.append(f"{path}: no such file")
         return result
@@ -303,19 +318,7 @@ def verify_archive(path) -> Verification:
     if files is None:
         return result
     result.manifest = manifest
-
-    for name, entry in sorted(files.items()):
-        if name not in digests:
-            problems.append(f"{name}: missing member (listed in the manifest)")
-            continue
-        digest, size = digests[name]
-        if size != entry["size"]:
-            kind = "truncated" if size < entry["size"] else "size differs"
-            problems.append(f"{name}: {kind}: {size} bytes, manifest says {entry['size']}")
-        elif digest != entry["sha256"]:
-            problems.append(f"{name}: modified: SHA-256 {digest[:16]}... differs from the manifest's {entry['sha256'][:16]}...")
-    for name in sorted(set(digests) - set(files) - {MANIFEST}):
-        problems.append(f"{name}: foreign member (not in the manifest)")
+    _check_members(files, digests, problems)
     return result
 
 
@@ -393,304 +396,3 @@ def load_result_set(source) -> ResultSet:
                 except Exception as exc:  # noqa: BLE001
                     raise ArchiveError(f"{source}: member {member.name} cannot be read as a dataset: {exc}") from exc
     return ResultSet(str(source), datasets, check.manifest)
-
-
-# --------------------------------------------------------------------------------------------------
-# comparison
-
-
-@dataclass
-class Tolerances:
-    """|a - b| <= atol + rtol * max(|a|, |b|) passes; `variables` overrides per variable."""
-
-    rtol: float = DEFAULT_RTOL
-    atol: float = DEFAULT_ATOL
-    variables: dict = field(default_factory=dict)
-
-    @classmethod
-    def from_config(cls, section: dict | None, rtol=None, atol=None) -> "Tolerances":
-        """From a config's archive.compare section; `rtol`/`atol` (the command line) override it."""
-        section = section or {}
-        return cls(
-            rtol=float(rtol if rtol is not None else section.get("rtol", DEFAULT_RTOL)),
-            atol=float(atol if atol is not None else section.get("atol", DEFAULT_ATOL)),
-            variables=dict(section.get("variables") or {}),
-        )
-
-    def for_variable(self, dataset: str, variable: str) -> tuple[float, float]:
-        """Tolerances of one variable: an entry 'dataset:variable' wins over 'variable'."""
-        entry = self.variables.get(f"{dataset}:{variable}", self.variables.get(variable, {}))
-        return float(entry.get("rtol", self.rtol)), float(entry.get("atol", self.atol))
-
-
-@dataclass
-class Row:
-    """One line of a comparison: a variable of a dataset, or a dataset present on one side only."""
-
-    dataset: str
-    variable: str
-    status: str  # "ok" or what differs
-    compared: int = 0
-    max_abs: float = math.nan
-    max_rel: float = math.nan
-    at: str = ""
-    rtol: float = math.nan
-    atol: float = math.nan
-    note: str = ""
-
-    @property
-    def ok(self) -> bool:
-        return self.status == "ok"
-
-
-FIELDS = ("dataset", "variable", "status", "compared", "max_abs", "max_rel", "at", "rtol", "atol", "note")
-
-
-def _round_coords(da):
-    """Float index coordinates rounded to 12 significant digits, so grids built differently still meet."""
-    for dim in da.dims:
-        if dim in da.indexes and np.issubdtype(da[dim].dtype, np.floating):
-            values = np.array([float(f"{v:.12g}") for v in da[dim].values])
-            da = da.assign_coords({dim: values})
-    return da
-
-
-def compare_variable(dataset: str, name: str, a, b, tol: Tolerances) -> Row:
-    """Compare one variable of two datasets on the coordinates they share (inner join)."""
-    import xarray as xr
-
-    rtol, atol = tol.for_variable(dataset, name)
-    row = Row(dataset, name, "ok", rtol=rtol, atol=atol)
-    if set(a.dims) != set(b.dims):
-        row.status, row.note = "dims differ", f"A{tuple(a.dims)} B{tuple(b.dims)}"
-        return row
-    b = b.transpose(*a.dims)
-    unindexed = [d for d in a.dims if d not in a.indexes or d not in b.indexes]
-    sized = [f"{d}: {a.sizes[d]}/{b.sizes[d]}" for d in unindexed if a.sizes[d] != b.sizes[d]]
-    if sized:
-        row.status, row.note = "shape differs", "; ".join(sized)
-        return row
-    a, b = _round_coords(a), _round_coords(b)
-    try:
-        a2, b2 = xr.align(a, b, join="inner")
-    except ValueError as exc:
-        row.status, row.note = "not alignable", str(exc)
-        return row
-    notes = [
-        f"{d}: {a2.sizes[d]} shared of {a.sizes[d]}/{b.sizes[d]}"
-        for d in a.dims
-        if a2.sizes[d] != a.sizes[d] or a2.sizes[d] != b.sizes[d]
-    ]
-    if notes:
-        row.status = "coords differ"
-        row.note = "; ".join(notes)
-    row.compared = int(a2.size)
-    if row.compared == 0:
-        return row
-    av, bv = np.asarray(a2.values), np.asarray(b2.values)
-    numeric = all(np.issubdtype(v.dtype, np.number) or v.dtype == bool for v in (av, bv))
-    if not numeric:
-        import pandas as pd
-
-        unequal = (av != bv) & ~(pd.isna(av) & pd.isna(bv))  # an empty cell on both sides agrees
-        if unequal.any():
-            row.status = "values differ" if row.status == "ok" else row.status
-            row.note = "; ".join(filter(None, [row.note, f"{int(unequal.sum())} of {unequal.size} values unequal"]))
-            row.at = _where(a2, np.argmax(unequal))
-        return row
-    av, bv = av.astype(float), bv.astype(float)
-    # NaN or the same infinity on both sides agrees; a non-finite value on one side only does not
-    same = (np.isnan(av) & np.isnan(bv)) | (np.isinf(av) & (av == bv))
-    one_nan = ~same & ~(np.isfinite(av) & np.isfinite(bv))
-    finite = ~same & ~one_nan
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        diff = np.where(finite, np.abs(av - bv), 0.0)
-        scale = np.where(finite, np.maximum(np.abs(av), np.abs(bv)), 0.0)
-        rel = np.where(scale > 0, diff / np.where(scale > 0, scale, 1.0), 0.0)
-    row.max_abs = float(diff.max())
-    row.max_rel = float(rel.max())
-    row.at = _where(a2, int(np.argmax(diff))) if row.max_abs > 0 else ""
-    with np.errstate(over="ignore", invalid="ignore"):
-        bad = (diff > atol + rtol * scale) | one_nan
-    if bad.any():
-        if row.status == "ok":
-            row.status = "values differ"
-        extra = f"{int(bad.sum())} of {bad.size} values beyond tolerance"
-        if one_nan.any():
-            extra += f", {int(one_nan.sum())} NaN or infinite on one side only"
-        row.note = "; ".join(filter(None, [row.note, extra]))
-    return row
-
-
-def _where(da, flat_index: int) -> str:
-    """The coordinates of a flat position, e.g. 'h0_over_lc=1, alpha=0.3'."""
-    if da.ndim == 0:
-        return ""
-    idx = np.unravel_index(flat_index, da.shape)
-    parts = []
-    for dim, i in zip(da.dims, idx):
-        value = da[dim].values[i] if dim in da.coords else i
-        parts.append(f"{dim}={value:.6g}" if isinstance(value, (float, np.floating)) else f"{dim}={value}")
-    return ", ".join(parts)
-
-
-def _variables(ds) -> list[str]:
-    """Data variables and the coordinates that are not indexes (those are compared by aligning)."""
-    return sorted(list(ds.data_vars) + [c for c in ds.coords if c not in ds.indexes])
-
-
-def compare_result_sets(a: ResultSet, b: ResultSet, tol: Tolerances) -> list[Row]:
-    """One Row per variable of every dataset, and one per dataset or variable found on one side only."""
-    rows = []
-    for key in sorted(set(a.datasets) | set(b.datasets)):
-        if key not in b.datasets:
-            rows.append(Row(key, "*", "only in A"))
-            continue
-        if key not in a.datasets:
-            rows.append(Row(key, "*", "only in B"))
-            continue
-        da, db = a.datasets[key], b.datasets[key]
-        va, vb = _variables(da), _variables(db)
-        for name in sorted(set(va) | set(vb)):
-            if name not in vb:
-                rows.append(Row(key, name, "only in A"))
-            elif name not in va:
-                rows.append(Row(key, name, "only in B"))
-            else:
-                rows.append(compare_variable(key, name, da[name], db[name], tol))
-    return rows
-
-
-def _fmt(x) -> str:
-    if isinstance(x, float):
-        return "" if math.isnan(x) else f"{x:.3g}"
-    return str(x)
-
-
-def format_csv(rows: list[Row]) -> str:
-    out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(FIELDS)
-    for r in rows:
-        writer.writerow([repr(v) if isinstance(v, float) and not math.isnan(v) else _fmt(v) for v in (getattr(r, f) for f in FIELDS)])
-    return out.getvalue()
-
-
-def _provenance(rs: ResultSet) -> str:
-    m = rs.manifest
-    if not m:
-        return "results folder"
-    sw, git = m["software"], m["git"]
-    dirty = ", dirty" if git.get("dirty") else ""
-    return (
-        f"archive {m['name']!r}, rtgel {m['rtgel_version']}, commit {str(git.get('commit'))[:12]}{dirty}, "
-        f"ngsolve {sw.get('ngsolve')}, numpy {sw.get('numpy')}, Python {sw.get('python')}, {sw.get('platform')}"
-    )
-
-
-def format_markdown(a: ResultSet, b: ResultSet, rows: list[Row], tol: Tolerances) -> str:
-    failed = [r for r in rows if not r.ok]
-    verdict = "PASS: every variable agrees within tolerance" if not failed else f"FAIL: {len(failed)} of {len(rows)} rows differ"
-    lines = [
-        "# Comparison of result sets",
-        "",
-        f"- A: `{a.label}` ({_provenance(a)})",
-        f"- B: `{b.label}` ({_provenance(b)})",
-        f"- tolerance: |a - b| <= atol + rtol max(|a|, |b|), rtol = {tol.rtol:g}, atol = {tol.atol:g}"
-        + (f", overrides for {sorted(tol.variables)}" if tol.variables else ""),
-        f"- {verdict}",
-        "",
-        "| " + " | ".join(FIELDS) + " |",
-        "|" + "|".join("---" for _ in FIELDS) + "|",
-    ]
-    for r in rows:
-        cells = [_fmt(getattr(r, f)).replace("|", "\\|") for f in FIELDS]
-        if not r.ok:
-            cells[2] = f"**{cells[2]}**"
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
-
-
-def compare(a, b, tol: Tolerances | None = None) -> tuple[list[Row], str, str]:
-    """Compare two archives or results folders: (rows, Markdown report, CSV table)."""
-    tol = tol or Tolerances()
-    ra, rb = load_result_set(a), load_result_set(b)
-    rows = compare_result_sets(ra, rb, tol)
-    return rows, format_markdown(ra, rb, rows, tol), format_csv(rows)
-
-
-# --------------------------------------------------------------------------------------------------
-# command line
-
-
-def add_verify_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("archives", nargs="+", metavar="ARCHIVE", help="an archive written by `snakemake archive`")
-
-
-def run_verify(args) -> int:
-    """Verify every archive of `args.archives`: exit 0 if all verify, 1 otherwise."""
-    status = EXIT_OK
-    for path in args.archives:
-        check = verify_archive(path)
-        print(check.summary(), file=sys.stdout if check.ok else sys.stderr)
-        if not check.ok:
-            status = EXIT_DIFFERENT
-    return status
-
-
-def add_compare_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("a", metavar="A", help="an archive (.tar.gz) or a results folder")
-    parser.add_argument("b", metavar="B", help="an archive (.tar.gz) or a results folder")
-    parser.add_argument("--rtol", type=float, help=f"relative tolerance (default: config, else {DEFAULT_RTOL:g})")
-    parser.add_argument("--atol", type=float, help=f"absolute tolerance (default: config, else {DEFAULT_ATOL:g})")
-    parser.add_argument(
-        "--config",
-        help="config file whose archive.compare section gives the tolerances (default: ./config.yaml if present)",
-    )
-    parser.add_argument("--format", choices=("md", "csv"), default="md", help="report format (default md)")
-    parser.add_argument("-o", "--output", help="write the report to this file instead of standard output")
-
-
-def _config_tolerances(path) -> dict | None:
-    import yaml
-
-    with open(path) as f:
-        cfg = yaml.safe_load(f) or {}
-    return (cfg.get("archive") or {}).get("compare")
-
-
-def run_compare(args) -> int:
-    """Compare `args.a` with `args.b`: exit 0 if they agree within tolerance, 1 if not, 2 on errors."""
-    try:
-        config_path = args.config or ("config.yaml" if Path("config.yaml").is_file() else None)
-        section = _config_tolerances(config_path) if config_path else None
-        tol = Tolerances.from_config(section, rtol=args.rtol, atol=args.atol)
-        rows, md, table = compare(args.a, args.b, tol)
-    except (ArchiveError, OSError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return EXIT_ERROR
-    report = md if args.format == "md" else table
-    if args.output:
-        with atomic_path(args.output) as tmp:
-            Path(tmp).write_text(report)
-    else:
-        sys.stdout.write(report)
-    return EXIT_OK if all(r.ok for r in rows) else EXIT_DIFFERENT
-
-
-VERIFY_HELP = "check an archive's checksums and manifest"
-COMPARE_HELP = "compare two result sets (archives or results folders) variable by variable"
-
-
-def verify_main(argv=None) -> int:
-    """`python -m rtgel verify ARCHIVE...` without the rest of the command line."""
-    parser = argparse.ArgumentParser(prog="python -m rtgel verify", description=VERIFY_HELP)
-    add_verify_arguments(parser)
-    return run_verify(parser.parse_args(argv))
-
-
-def compare_main(argv=None) -> int:
-    """`python -m rtgel compare A B` without the rest of the command line."""
-    parser = argparse.ArgumentParser(prog="python -m rtgel compare", description=COMPARE_HELP)
-    add_compare_arguments(parser)
-    return run_compare(parser.parse_args(argv))
