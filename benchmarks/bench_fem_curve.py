@@ -22,9 +22,11 @@ import ngsolve as ng  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-from rtgel import hyperelastic as he  # noqa: E402
 from rtgel.config import settings_from_config  # noqa: E402
-from rtgel.cell import build_cell  # noqa: E402
+from rtgel.fem.cell import build_cell  # noqa: E402
+from rtgel.fem.continuation import continuation  # noqa: E402
+from rtgel.fem.curves import alpha_grid  # noqa: E402
+from rtgel.fem.neohooke import NeoHookeanCell  # noqa: E402
 from rtgel.pendant import pendant_drop  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -41,16 +43,16 @@ def main():
     spec, newton, cont = settings_from_config(cfg)
     ng.SetNumThreads(1)
     drop = pendant_drop(args.h0)
-    alphas = he.alpha_grid(args.alpha_max, args.alpha_step)
+    alphas = alpha_grid(args.alpha_max, args.alpha_step)
 
     best = None
     for _ in range(args.repeat):
         w0, c0 = time.perf_counter(), time.process_time()
         with ng.TaskManager():
-            cell = build_cell(drop.r, drop.z, cfg["film_height"], cfg["cell_radius"], spec)
-            problem = he.NeoHookeanCell(cell, newton)
+            cell = build_cell(drop.r, drop.z, cfg["film_height"], cfg.get("cell_radius"), spec)
+            problem = NeoHookeanCell(cell, newton)
             w1, c1 = time.perf_counter(), time.process_time()
-            curve = he.continuation(problem, alphas, cont)
+            curve = continuation(problem, alphas, cont)
         w2, c2 = time.perf_counter(), time.process_time()
         run = dict(wall=w2 - w0, cpu=c2 - c0, setup_wall=w1 - w0, setup_cpu=c1 - c0, curve=curve, problem=problem)
         if best is None or run["cpu"] < best["cpu"]:

@@ -20,18 +20,20 @@ from pathlib import Path  # noqa: E402
 import ngsolve as ng  # noqa: E402
 import yaml  # noqa: E402
 
-from rtgel import hyperelastic as he  # noqa: E402
 from rtgel.config import settings_from_config  # noqa: E402
-from rtgel.cell import build_cell  # noqa: E402
+from rtgel.fem.cell import build_cell  # noqa: E402
+from rtgel.fem.continuation import continuation  # noqa: E402
+from rtgel.fem.curves import alpha_grid  # noqa: E402
+from rtgel.fem.neohooke import NeoHookeanCell  # noqa: E402
 from rtgel.pendant import pendant_drop  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def stretch_at(drop, alpha, spec, newton, cont, cfg):
-    cell = build_cell(drop.r, drop.z, cfg["film_height"], cfg["cell_radius"], spec)
-    problem = he.NeoHookeanCell(cell, newton)
-    curve = he.continuation(problem, he.alpha_grid(alpha, cfg["alpha_step"]), cont)
+    cell = build_cell(drop.r, drop.z, cfg["film_height"], cfg.get("cell_radius"), spec)
+    problem = NeoHookeanCell(cell, newton)
+    curve = continuation(problem, alpha_grid(alpha, cfg["alpha_step"]), cont)
     p = curve.points[-1]
     return p.stretch, p.status, cell.mesh.ne, problem.fes.ndof
 

@@ -24,11 +24,12 @@ import numpy as np
 
 
 def problem(h0, refine=1.0):
-    from rtgel import cell, hyperelastic, pendant
+    from rtgel import pendant
+    from rtgel.fem import cell, neohooke
 
     t = time.perf_counter()
     spec = cell.MeshSpec().refined(refine) if refine != 1 else cell.MeshSpec()
-    pb = hyperelastic.NeoHookeanCell(cell.drop_cell(pendant.pendant_drop(h0), spec=spec))
+    pb = neohooke.NeoHookeanCell(cell.drop_cell(pendant.pendant_drop(h0), spec=spec))
     return pb, time.perf_counter() - t
 
 
@@ -36,14 +37,14 @@ def curve(h0, alphas, refine=1.0, threads=1):
     """(setup s, continuation s, curve, {alpha: elapsed s})."""
     import ngsolve
 
-    from rtgel import hyperelastic
+    from rtgel.fem.continuation import continuation
 
     ngsolve.SetNumThreads(threads)
     with ngsolve.TaskManager():
         pb, setup = problem(h0, refine)
         marks = {}
         t0 = time.perf_counter()
-        c = hyperelastic.continuation(
+        c = continuation(
             pb, alphas, save_alphas=alphas, on_save=lambda p, a: marks.__setitem__(a, time.perf_counter() - t0)
         )
     return setup, c.wall_time_s, c, marks, pb.fes.ndof

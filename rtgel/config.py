@@ -8,8 +8,9 @@ from __future__ import annotations
 
 def settings_from_config(fem_cfg):
     """(MeshSpec, NewtonSettings, ContinuationSettings) from config.yaml's `fem` section."""
-    from .cell import MeshSpec
-    from .hyperelastic import ContinuationSettings, NewtonSettings
+    from .fem.cell import MeshSpec
+    from .fem.continuation import ContinuationSettings
+    from .fem.newton import NewtonSettings
 
     return (
         MeshSpec(**fem_cfg["mesh"]),

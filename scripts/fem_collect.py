@@ -3,7 +3,7 @@
 import logging
 
 from rtgel.datasets import read_dataset, write_dataset
-from rtgel.hyperelastic import collect_curves
+from rtgel.fem.curves import collect_curves
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(message)s", force=True)
 ds = collect_curves([read_dataset(p) for p in snakemake.input.curves], read_dataset(snakemake.input.shapes))

@@ -5,7 +5,7 @@ import time
 
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.config import settings_from_config
-from rtgel.hyperelastic import alpha_grid, solve_drop
+from rtgel.fem.curves import alpha_grid, solve_drop
 from rtgel.pendant import select_shape
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(message)s", force=True)
@@ -23,7 +23,7 @@ ds = solve_drop(
     newton,
     continuation,
     cfg["film_height"],
-    cfg["cell_radius"],
+    cfg.get("cell_radius"),
     threads=snakemake.threads,
 )
 wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0

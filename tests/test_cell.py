@@ -1,11 +1,11 @@
-"""The unit cell of the drop lattice (rtgel.cell): geometry, boundaries, mesh."""
+"""The unit cell of the drop lattice (rtgel.fem.cell): geometry, boundaries, mesh."""
 
 import numpy as np
 import pytest
 
 ng = pytest.importorskip("ngsolve")
 
-from rtgel.cell import CELL_RADIUS, FILM_HEIGHT, MeshSpec, cylinder_cell, drop_cell
+from rtgel.fem.cell import CELL_RADIUS, FILM_HEIGHT, MeshSpec, cylinder_cell, drop_cell
 from rtgel.pendant import pendant_drop
 
 COARSE = MeshSpec(maxh_rel=0.3, maxh_max=0.4, refine_foot=0.5, refine_tip=0.5)

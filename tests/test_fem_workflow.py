@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from conftest import run_snakemake
-from rtgel import hyperelastic as he
+from rtgel.fem.curves import STATUS_CONVERGED, alpha_grid, solve_drop
 from rtgel.config import settings_from_config, shape_keys
 from rtgel import pendant
 from rtgel.datasets import read_dataset
@@ -23,11 +23,11 @@ def test_fem_stage(tmp_path, tiny):
     assert fem.attrs["generating_rule"] == "fem_collect"
     assert list(fem.h0_over_lc.values) == pytest.approx(sorted(tiny["shapes"]["h0_over_lc"]))
     cfg = tiny["fem"]
-    alphas = he.alpha_grid(cfg["alpha_max"], cfg["alpha_step"])
+    alphas = alpha_grid(cfg["alpha_max"], cfg["alpha_step"])
     assert list(fem.alpha.values) == pytest.approx(list(alphas))
     for name in ("stretch", "tip_height", "status", "past_limit_point", "newton_iterations", "residual", "volume_change", "beta"):
         assert name in fem
-    assert np.all(fem.status.values == he.STATUS_CONVERGED)
+    assert np.all(fem.status.values == STATUS_CONVERGED)
     assert np.all(np.abs(fem.volume_change.values) < 1e-8)
     assert fem.surface_r.dims == ("h0_over_lc", "alpha_saved", "surface_point")
     assert np.all(np.isfinite(fem.surface_two_w.values))
@@ -36,7 +36,7 @@ def test_fem_stage(tmp_path, tiny):
         assert np.all(fem.triangles.values[k, :n] >= 0) and np.all(fem.triangles.values[k, n:] == -1)
     drop = pendant.pendant_drop(1.0, n_points=tiny["shapes"]["n_profile_points"])
     spec, newton, cont = settings_from_config(cfg)
-    ref = he.solve_drop(drop.r, drop.z, alphas, [], spec, newton, cont, cfg["film_height"], cfg["cell_radius"])
+    ref = solve_drop(drop.r, drop.z, alphas, [], spec, newton, cont, cfg["film_height"], cfg.get("cell_radius"))
     got = fem.stretch.sel(h0_over_lc=1.0, method="nearest").values
     assert np.allclose(got, ref.stretch.values, atol=1e-9)
     assert (tmp_path / "results/figures/lambda_alpha.pdf").read_bytes()[:4] == b"%PDF"

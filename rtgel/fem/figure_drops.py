@@ -4,7 +4,7 @@ The family run of the FEM stage (rule fem, results/fem/lambda_alpha.nc) covers t
 alpha grid and saves deformed fields at a few fixed alphas. Figs. 1A and 2 need deformed shapes at
 the alphas of a given experiment instead: alpha = rho g_eff h0 / G (Eq. 1) depends on the drop, on
 the speeds and on G. These functions turn the process parameters into those alphas and run
-rtgel.hyperelastic.solve_drop for each drop, with the FEM stage's mesh and solver settings.
+rtgel.fem.curves.solve_drop for each drop, with the FEM stage's mesh and solver settings.
 
 Lengths in l_c, stresses in G inside the datasets (as in the FEM stage); millimetres and rpm are
 added as separate variables for the figures.
@@ -15,9 +15,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from . import params, pendant
-from .config import settings_from_config
-from .hyperelastic import solve_drop
+from .. import params, pendant
+from ..config import settings_from_config
+from .curves import solve_drop
 
 
 def alpha_at_speed(exp, omega_rpm, G_Pa, h0_over_lc):
@@ -32,7 +32,7 @@ def alpha_at_speed(exp, omega_rpm, G_Pa, h0_over_lc):
 def _run(h0, alphas, save, fem_cfg, shapes_cfg, threads):
     drop = pendant.pendant_drop(h0, n_points=shapes_cfg["n_profile_points"], rtol=shapes_cfg["rtol"])
     spec, newton, cont = settings_from_config(fem_cfg)
-    ds = solve_drop(drop.r, drop.z, alphas, save, spec, newton, cont, fem_cfg["film_height"], fem_cfg["cell_radius"], threads=threads)
+    ds = solve_drop(drop.r, drop.z, alphas, save, spec, newton, cont, fem_cfg["film_height"], fem_cfg.get("cell_radius"), threads=threads)
     ds = ds.rename({"alpha": "load", "alpha_saved": "saved"})
     ds["alpha"] = ("load", ds["load"].values, {"units": "1", "long_name": "alpha = rho g_eff h0 / G (Eq. 1)"})
     ds["alpha_saved"] = ("saved", ds["saved"].values, {"units": "1", "long_name": "alpha at which fields are saved"})

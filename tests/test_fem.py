@@ -1,4 +1,4 @@
-"""The neo-Hookean solver and its load continuation (rtgel.hyperelastic) against independent references.
+"""The neo-Hookean solver and its load continuation (rtgel.fem) against independent references.
 
 Small meshes throughout; the mesh-convergence study with the default mesh runs in
 benchmarks/fem_convergence.py (its numbers are quoted in the issue's closing note).
@@ -10,8 +10,10 @@ import pytest
 
 ng = pytest.importorskip("ngsolve")
 
-from rtgel import hyperelastic as he
-from rtgel.cell import MeshSpec, cylinder_cell, drop_cell
+from rtgel.fem.cell import MeshSpec, cylinder_cell, drop_cell
+from rtgel.fem.continuation import STATUS_CONVERGED, STATUS_NOT_REACHED, ContinuationSettings, continuation
+from rtgel.fem.curves import alpha_grid, solve_drop
+from rtgel.fem.neohooke import NeoHookeanCell
 from rtgel.pendant import pendant_drop
 
 COARSE = MeshSpec(maxh_rel=0.3, maxh_max=0.4, refine_foot=0.5, refine_tip=0.5)
@@ -34,8 +36,8 @@ def drop_curves():
     out = {}
     for h0 in (1.0, 2.0):
         drop = pendant_drop(h0, n_points=101)
-        problem = he.NeoHookeanCell(drop_cell(drop, spec=COARSE))
-        curve = he.continuation(problem, he.alpha_grid(8.0, 0.5))
+        problem = NeoHookeanCell(drop_cell(drop, spec=COARSE))
+        curve = continuation(problem, alpha_grid(8.0, 0.5))
         out[h0] = (drop, problem, curve)
     return out
 
@@ -45,10 +47,10 @@ def test_slender_cylinder_matches_linear_elasticity():
     E = 3G gives u_z(top) = b L^2 / (2E), i.e. lambda - 1 = alpha / 6 (alpha = b L / G). The bonded
     base stiffens it by O(radius / L); the nonlinearity adds O(alpha)."""
     cell = cylinder_cell(0.1, 2.0, maxh=0.05)
-    problem = he.NeoHookeanCell(cell)
-    curve = he.continuation(problem, [0.0, 0.01, 0.02])
+    problem = NeoHookeanCell(cell)
+    curve = continuation(problem, [0.0, 0.01, 0.02])
     lam = curve.array("stretch")
-    assert all(curve.array("status") == he.STATUS_CONVERGED)
+    assert all(curve.array("status") == STATUS_CONVERGED)
     slope = (4 * (lam[1] - 1) - (lam[2] - 1)) / (2 * 0.01)  # d lambda / d alpha at 0 (Richardson)
     assert slope == pytest.approx(1 / 6, rel=0.03)
     assert lam[1] - 1 == pytest.approx(0.01 / 6, rel=0.03)
@@ -66,7 +68,7 @@ def test_volume_is_conserved(drop_curves):
 def test_every_point_records_diagnostics(drop_curves):
     """Each requested alpha has a status, Newton iterations, a residual below tolerance."""
     for _, _, curve in drop_curves.values():
-        assert all(curve.array("status") == he.STATUS_CONVERGED)
+        assert all(curve.array("status") == STATUS_CONVERGED)
         assert np.all(curve.array("residual") < 1e-9)
         assert np.all(curve.array("newton_iterations")[1:] >= 1)
         assert curve.max_alpha_reached == 8.0
@@ -75,9 +77,9 @@ def test_every_point_records_diagnostics(drop_curves):
 def test_lands_exactly_on_requested_alphas():
     """The continuation takes its own steps but solves at exactly the requested alphas."""
     drop = pendant_drop(1.0, n_points=101)
-    problem = he.NeoHookeanCell(drop_cell(drop, spec=COARSE))
+    problem = NeoHookeanCell(drop_cell(drop, spec=COARSE))
     alphas = [0.0, 0.3, 1.7, 2.0]
-    curve = he.continuation(problem, alphas)
+    curve = continuation(problem, alphas)
     assert [p.alpha for p in curve.points] == alphas
     # solving directly at 2.0 from the last state reproduces the recorded value
     lam = curve.points[-1].stretch
@@ -117,14 +119,14 @@ def test_unreachable_alpha_reported_per_point():
     """Asking for alphas the continuation cannot reach (here: beyond a stretch cap) ends cleanly:
     the reached points converged, the rest status not_reached with NaN, and a message; no raise."""
     drop = pendant_drop(1.0, n_points=101)
-    problem = he.NeoHookeanCell(drop_cell(drop, spec=COARSE))
-    settings = he.ContinuationSettings(max_lambda=1.3)
-    curve = he.continuation(problem, he.alpha_grid(6.0, 1.0), settings)
+    problem = NeoHookeanCell(drop_cell(drop, spec=COARSE))
+    settings = ContinuationSettings(max_lambda=1.3)
+    curve = continuation(problem, alpha_grid(6.0, 1.0), settings)
     status = curve.array("status")
     lam = curve.array("stretch")
     assert curve.message.startswith("stopped")
-    assert status[0] == he.STATUS_CONVERGED and status[-1] == he.STATUS_NOT_REACHED
-    reached = status == he.STATUS_CONVERGED
+    assert status[0] == STATUS_CONVERGED and status[-1] == STATUS_NOT_REACHED
+    reached = status == STATUS_CONVERGED
     assert np.all(np.isfinite(lam[reached])) and np.all(np.isnan(lam[~reached]))
     assert np.all(lam[reached] <= 1.3)
     assert curve.max_alpha_reached == curve.alphas[reached].max()
@@ -133,28 +135,28 @@ def test_unreachable_alpha_reported_per_point():
 def test_step_limit_reported_per_point():
     """A continuation cut short by its step budget also reports per point instead of raising."""
     drop = pendant_drop(1.0, n_points=101)
-    problem = he.NeoHookeanCell(drop_cell(drop, spec=COARSE))
-    curve = he.continuation(problem, [0.0, 1.0, 5.0, 10.0], he.ContinuationSettings(max_steps=4, initial_step=0.5, max_step=0.5))
+    problem = NeoHookeanCell(drop_cell(drop, spec=COARSE))
+    curve = continuation(problem, [0.0, 1.0, 5.0, 10.0], ContinuationSettings(max_steps=4, initial_step=0.5, max_step=0.5))
     assert curve.message.startswith("stopped")
     assert list(curve.array("status")[:2]) == [0, 0]
-    assert np.all(curve.array("status")[2:] == he.STATUS_NOT_REACHED)
+    assert np.all(curve.array("status")[2:] == STATUS_NOT_REACHED)
 
 
 def test_bad_alpha_grid_is_refused():
     with pytest.raises(ValueError):
-        he.alpha_grid(1.0, 0.3)
+        alpha_grid(1.0, 0.3)
     drop = pendant_drop(1.0, n_points=101)
-    problem = he.NeoHookeanCell(drop_cell(drop, spec=COARSE))
+    problem = NeoHookeanCell(drop_cell(drop, spec=COARSE))
     with pytest.raises(ValueError, match="increasing"):
-        he.continuation(problem, [0.0, 2.0, 1.0])
+        continuation(problem, [0.0, 2.0, 1.0])
 
 
 def test_tip_control_agrees_with_load_control():
     """Under tip-displacement control the load is an unknown: prescribing the tip displacement
     found under load control gives back the same load."""
     drop = pendant_drop(1.0, n_points=101)
-    problem = he.NeoHookeanCell(drop_cell(drop, spec=COARSE))
-    he.continuation(problem, [0.0, 1.0, 2.0])
+    problem = NeoHookeanCell(drop_cell(drop, spec=COARSE))
+    continuation(problem, [0.0, 1.0, 2.0])
     tip = problem.tip_displacement()
     problem.set_alpha(1.5)  # a wrong load
     ok, _, _ = problem.newton(tip_target=tip)
@@ -166,7 +168,7 @@ def test_dataset_metadata_and_fields():
     from rtgel.datasets import check_metadata
 
     drop = pendant_drop(1.0, n_points=101)
-    ds = he.solve_drop(drop.r, drop.z, he.alpha_grid(2.0, 1.0), [2.0], COARSE)
+    ds = solve_drop(drop.r, drop.z, alpha_grid(2.0, 1.0), [2.0], COARSE)
     check_metadata(ds)
     assert np.all(np.isfinite(ds.surface_r.values)) and np.all(np.isfinite(ds.vertex_two_w.values))
     # 2W/G (isochoric form) >= 0; the deformed surface starts at the tip, h0 lambda above the film edge
@@ -182,8 +184,8 @@ def test_mesh_convergence_light():
     drop = pendant_drop(1.0, n_points=101)
     lams = []
     for f in (1.0, 2.0, 4.0):
-        problem = he.NeoHookeanCell(drop_cell(drop, spec=COARSE.refined(f)))
-        lams.append(he.continuation(problem, he.alpha_grid(3.0, 0.5)).points[-1].stretch)
+        problem = NeoHookeanCell(drop_cell(drop, spec=COARSE.refined(f)))
+        lams.append(continuation(problem, alpha_grid(3.0, 0.5)).points[-1].stretch)
     lams = np.array(lams)
     assert np.max(np.abs(lams - lams[-1])) / lams[-1] < 2e-4
 
@@ -192,11 +194,11 @@ def test_tip_controlled_continuation_lands_on_the_load_controlled_curve():
     """Forcing the switch to tip-displacement control (a tiny switch_slope) must give the same
     lambda at every requested alpha as pure load control: the crossings are solved exactly."""
     drop = pendant_drop(1.0, n_points=101)
-    alphas = he.alpha_grid(3.0, 0.5)
-    ref = he.continuation(he.NeoHookeanCell(drop_cell(drop, spec=COARSE)), alphas)
-    tip = he.continuation(
-        he.NeoHookeanCell(drop_cell(drop, spec=COARSE)), alphas, he.ContinuationSettings(switch_slope=0.01, max_tip_step=0.02)
+    alphas = alpha_grid(3.0, 0.5)
+    ref = continuation(NeoHookeanCell(drop_cell(drop, spec=COARSE)), alphas)
+    tip = continuation(
+        NeoHookeanCell(drop_cell(drop, spec=COARSE)), alphas, ContinuationSettings(switch_slope=0.01, max_tip_step=0.02)
     )
     assert tip.tip_steps > 0
-    assert all(tip.array("status") == he.STATUS_CONVERGED)
+    assert all(tip.array("status") == STATUS_CONVERGED)
     assert np.allclose(tip.array("stretch"), ref.array("stretch"), atol=1e-8)

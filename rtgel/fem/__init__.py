@@ -1,0 +1,12 @@
+"""The axisymmetric finite-element model of a gelled drop stretched by the acceleration jump (Figs. 2-3).
+
+Modules, lowest first (NGSolve is imported only where it is used, so importing this package is cheap):
+
+* cell — the unit cell (drop + film) as a netgen geometry and mesh (Materials and Methods);
+* newton — Newton on the saddle point: chord reuse, the bordered displacement-controlled solve,
+  the tangent inertia check;
+* neohooke — the incompressible neo-Hookean problem: spaces, the energy, the load, observables;
+* continuation — load / displacement continuation through the requested alphas;
+* curves — one drop's lambda(alpha) as a dataset, and the family's dataset;
+* figure_drops — FEM runs of the given drops that Figs. 1A and 2B-C show.
+"""

@@ -1,0 +1,229 @@
+"""lambda(alpha) of one drop as a dataset, and the family's dataset (paper Figs. 2-3).
+
+solve_drop meshes a drop's unit cell (rtgel.fem.cell), follows the load (rtgel.fem.continuation)
+and writes the curve with its diagnostics and the deformed fields at a few alphas (Fig. 2B);
+collect_curves stacks the per-drop datasets over h0/l_c (Fig. 3). Lengths in l_c, stresses in G;
+the status codes are those of the curve points (rtgel.fem.continuation).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .cell import CELL_RADIUS, FILM_HEIGHT, build_cell
+from .continuation import (  # noqa: F401  (the datasets' status codes, importable from here)
+    STATUS_CONVERGED,
+    STATUS_FLAG_MEANINGS,
+    STATUS_NOT_REACHED,
+    STATUS_PAST_LIMIT,
+    ContinuationSettings,
+    continuation,
+)
+from .neohooke import NeoHookeanCell
+from .newton import NewtonSettings
+
+#: How lambda is defined, written into the datasets.
+STRETCH_DEFINITION = (
+    "lambda = h / h0 with h = h0 + u_z(tip) - u_z(film surface at the cell's outer side): the deformed "
+    "height of the tip above the film around the drop"
+)
+
+
+def alpha_grid(alpha_max: float, alpha_step: float) -> np.ndarray:
+    """The requested alphas 0, step, ..., alpha_max (alpha_max included)."""
+    n = int(round(alpha_max / alpha_step))
+    if n < 1 or abs(n * alpha_step - alpha_max) > 1e-9 * max(1.0, alpha_max):
+        raise ValueError(f"alpha_max = {alpha_max} must be a positive multiple of alpha_step = {alpha_step}")
+    return np.round(np.arange(n + 1) * alpha_step, 12)
+
+
+def _surface_reference_points(cell, n_film: int = 21):
+    """Reference free-surface points: the drop profile tip to foot, then the film to the edge."""
+    film_r = np.linspace(cell.r_foot, cell.radius, n_film)[1:]
+    r = np.concatenate([cell.profile_r, film_r])
+    z = np.concatenate([cell.profile_z, np.zeros_like(film_r)])
+    # inward normals of the surface traversed tip -> edge (the material lies to its right)
+    tr, tz = np.gradient(r), np.gradient(z)
+    norm = np.hypot(tr, tz)
+    normal = np.stack([tz / norm, -tr / norm], axis=1)
+    return r, z, normal
+
+
+def solve_drop(
+    r,
+    z,
+    alphas,
+    save_alphas=(),
+    spec=None,
+    newton: NewtonSettings | None = None,
+    settings: ContinuationSettings | None = None,
+    film_height: float | None = None,
+    radius: float | None = None,
+    threads: int = 1,
+):
+    """lambda(alpha) of the drop with profile (r, z) (tip to foot, l_c) as an xarray Dataset.
+
+    Builds the unit cell (rtgel.fem.cell), follows the load from alpha = 0 through `alphas`, and at
+    the `save_alphas` records the deformed free surface, the deformed mesh and 2W/G (Fig. 2B).
+    `film_height` and `radius` default to the paper's cell (FILM_HEIGHT, CELL_RADIUS);
+    `threads` pins NGSolve's task manager to that many threads.
+    """
+    import ngsolve as ng
+
+    ng.SetNumThreads(int(threads))
+    film_height = FILM_HEIGHT if film_height is None else film_height
+    radius = CELL_RADIUS if radius is None else radius
+    alphas = np.asarray(alphas, float)
+    save_alphas = np.array(sorted(float(a) for a in save_alphas if np.any(np.isclose(alphas, a, atol=1e-12))))
+    save_alphas = np.array([alphas[np.argmin(abs(alphas - a))] for a in save_alphas])
+    with ng.TaskManager():
+        cell = build_cell(r, z, film_height, radius, spec)
+        problem = NeoHookeanCell(cell, newton)
+        sr, sz, snormal = _surface_reference_points(cell)
+        vr, vz, tris = problem.mesh_arrays()
+        nsave = len(save_alphas)
+        surf = np.full((3, nsave, len(sr)), np.nan)
+        vert = np.full((3, nsave, len(vr)), np.nan)
+
+        def on_save(pb, alpha):
+            k = int(np.argmin(abs(save_alphas - alpha)))
+            surf[:, k] = pb.fields(sr, sz, snormal)
+            vert[:, k] = pb.fields(vr, vz)
+
+        curve = continuation(problem, alphas, settings, save_alphas, on_save)
+    # No timings in the dataset: identical inputs must give identical files (the job log has them).
+    return curve_dataset(curve, cell, problem, save_alphas, (sr, sz, surf), (vr, vz, tris, vert), spec, settings, newton)
+
+
+def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, settings, newton):
+    """The xarray Dataset of one drop's curve (see solve_drop); lengths in l_c, stresses in G."""
+    import xarray as xr
+
+    sr, (vr, _, tris, _) = surface[0], vertices
+    h0 = curve.h0
+    data = {**_point_variables(curve), **_field_variables(surface, vertices), **_summary_variables(curve, cell, problem)}
+    one = "1"
+    coords = {
+        "alpha": ("alpha", curve.alphas, {"units": one, "long_name": "alpha = rho g_eff h0 / G (Eq. 1)"}),
+        "alpha_saved": ("alpha_saved", np.asarray(save_alphas, float), {"units": one, "long_name": "alpha at which fields are saved"}),
+        "surface_point": ("surface_point", np.arange(len(sr)), {"units": one, "long_name": "free-surface point, tip (0) to foot, then film to the cell edge"}),
+        "vertex": ("vertex", np.arange(len(vr)), {"units": one, "long_name": "mesh vertex"}),
+        "triangle": ("triangle", np.arange(len(tris)), {"units": one, "long_name": "mesh triangle"}),
+        "corner": ("corner", np.arange(3), {"units": one, "long_name": "triangle corner"}),
+    }
+    attrs = {
+        "h0_over_lc": h0,
+        "message": curve.message,
+        "stretch_definition": STRETCH_DEFINITION,
+        "length_unit": "capillary length l_c",
+        "stress_unit": "shear modulus G",
+        "film_height_lc": cell.film_height,
+        "cell_radius_lc": cell.radius,
+        "formulation": "axisymmetric incompressible neo-Hookean, Taylor-Hood P%d/P%d, Newton + UMFPACK" % (cell.spec.order, cell.spec.order - 1),
+        "continuation_steps": curve.steps,
+        "continuation_failed_steps": curve.failed_steps,
+        "continuation_tip_steps": curve.tip_steps,
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _point_variables(curve):
+    """The per-alpha variables: the stretch and displacements, status and solver diagnostics."""
+    h0 = curve.h0
+    status = curve.array("status").astype(np.int8)
+    stretch = curve.array("stretch")
+    A = ("alpha",)
+    one = "1"
+    return {
+        "stretch": (A, stretch, {"units": one, "long_name": "stretch lambda = h / h0", "definition": STRETCH_DEFINITION}),
+        "tip_height": (A, stretch * h0, {"units": "l_c", "long_name": "deformed drop height h above the film at the cell edge"}),
+        "tip_displacement": (A, curve.array("tip_displacement"), {"units": "l_c", "long_name": "axial displacement u_z of the tip"}),
+        "edge_displacement": (A, curve.array("edge_displacement"), {"units": "l_c", "long_name": "axial displacement u_z of the film surface at the cell edge"}),
+        "status": (A, status, {"units": one, "long_name": "solution status", "flag_values": np.array([0, 1, 2], np.int8), "flag_meanings": STATUS_FLAG_MEANINGS}),
+        "past_limit_point": (A, (status == STATUS_PAST_LIMIT).astype(np.int8), {"units": one, "long_name": "1 where the point lies on the branch reached after a load maximum (snap-through)"}),
+        "newton_iterations": (A, curve.array("newton_iterations").astype(np.int32), {"units": one, "long_name": "Newton iterations of the final solve at this alpha"}),
+        "factorisations": (A, curve.array("factorisations").astype(np.int32), {"units": one, "long_name": "Jacobian factorisations of the final solve at this alpha"}),
+        "residual": (A, curve.array("residual"), {"units": "G l_c^2", "long_name": "max-norm of the final residual over free dofs"}),
+        "volume_change": (A, curve.array("volume_change"), {"units": one, "long_name": "relative volume change of the cell, integral of (det F - 1) r / integral of r"}),
+    }
+
+
+def _field_variables(surface, vertices):
+    """The deformed free surface and mesh with 2W/G at the saved alphas (Fig. 2B), and the mesh."""
+    sr, sz, surf = surface
+    vr, vz, tris, vert = vertices
+    one = "1"
+    return {
+        "surface_r": (("alpha_saved", "surface_point"), surf[0], {"units": "l_c", "long_name": "deformed radial coordinate of the free surface"}),
+        "surface_z": (("alpha_saved", "surface_point"), surf[1], {"units": "l_c", "long_name": "deformed axial coordinate of the free surface (film surface at 0 in the reference)"}),
+        "surface_two_w": (("alpha_saved", "surface_point"), surf[2], {"units": one, "long_name": "strain-energy density 2W/G on the free surface"}),
+        "surface_r_ref": (("surface_point",), sr, {"units": "l_c", "long_name": "reference radial coordinate of the free-surface point"}),
+        "surface_z_ref": (("surface_point",), sz, {"units": "l_c", "long_name": "reference axial coordinate of the free-surface point"}),
+        "vertex_r_ref": (("vertex",), vr, {"units": "l_c", "long_name": "reference radial coordinate of the mesh vertex"}),
+        "vertex_z_ref": (("vertex",), vz, {"units": "l_c", "long_name": "reference axial coordinate of the mesh vertex"}),
+        "vertex_r": (("alpha_saved", "vertex"), vert[0], {"units": "l_c", "long_name": "deformed radial coordinate of the mesh vertex"}),
+        "vertex_z": (("alpha_saved", "vertex"), vert[1], {"units": "l_c", "long_name": "deformed axial coordinate of the mesh vertex"}),
+        "vertex_two_w": (("alpha_saved", "vertex"), vert[2], {"units": one, "long_name": "strain-energy density 2W/G at the mesh vertex"}),
+        "triangles": (("triangle", "corner"), tris.astype(np.int32), {"units": one, "long_name": "mesh triangles as vertex indices (-1: padding)"}),
+    }
+
+
+def _summary_variables(curve, cell, problem):
+    """How far the curve got and how it ended; the discretisation's size."""
+    one = "1"
+    return {
+        "max_alpha_reached": ((), curve.max_alpha_reached, {"units": one, "long_name": "largest requested alpha solved"}),
+        "limit_alpha": ((), curve.limit_alpha, {"units": one, "long_name": "alpha at the first load maximum passed (NaN: none)"}),
+        "stability_lost": ((), np.int8(curve.stability_lost), {"units": one, "long_name": "1 if the continuation stopped where the equilibrium lost stability (tangent stiffness with an extra negative eigenvalue) beyond max_alpha_reached"}),
+        "factorisations_total": ((), curve.factorisations, {"units": one, "long_name": "Jacobian factorisations over the whole continuation"}),
+        "n_elements": ((), cell.mesh.ne, {"units": one, "long_name": "mesh triangles"}),
+        "n_dofs": ((), problem.fes.ndof, {"units": one, "long_name": "degrees of freedom (displacement and pressure)"}),
+    }
+
+
+def _pad(a, n, axis, fill):
+    if a.shape[axis] == n:
+        return a
+    shape = list(a.shape)
+    shape[axis] = n - a.shape[axis]
+    return np.concatenate([a, np.full(shape, fill, dtype=a.dtype)], axis=axis)
+
+
+def collect_curves(curves, shapes=None):
+    """One dataset over h0_over_lc from per-drop curve datasets (mesh arrays padded with NaN / -1).
+
+    `shapes` (the shapes dataset) adds beta from the shape for Eq. 3 comparisons.
+    """
+    import xarray as xr
+
+    curves = sorted(curves, key=lambda c: c.attrs["h0_over_lc"])
+    h0 = np.array([c.attrs["h0_over_lc"] for c in curves])
+    for c in curves[1:]:
+        if not (np.array_equal(c.alpha.values, curves[0].alpha.values) and np.array_equal(c.alpha_saved.values, curves[0].alpha_saved.values)):
+            raise ValueError("all curves must share the alpha grid and the saved alphas")
+    sizes = {d: max(c.sizes[d] for c in curves) for d in ("vertex", "triangle", "surface_point")}
+    data = {}
+    for name in curves[0].data_vars:
+        v0 = curves[0][name]
+        arrays = []
+        for c in curves:
+            a = c[name].values
+            for d, n in sizes.items():
+                if d in c[name].dims:
+                    fill = -1 if np.issubdtype(a.dtype, np.integer) else np.nan
+                    a = _pad(a, n, c[name].dims.index(d), fill)
+            arrays.append(a)
+        data[name] = (("h0_over_lc",) + v0.dims, np.stack(arrays), dict(v0.attrs))
+    coords = {k: (v.dims, np.arange(sizes[k]) if k in sizes else v.values, dict(v.attrs)) for k, v in curves[0].coords.items()}
+    coords["h0_over_lc"] = ("h0_over_lc", h0, {"units": "1", "long_name": "drop height h0 / l_c"})
+    ds = xr.Dataset(data, coords=coords)
+    ds["message"] = ("h0_over_lc", np.array([c.attrs["message"] for c in curves], dtype=object), {"units": "1", "long_name": "how the continuation ended"})
+    ds["n_vertices"] = ("h0_over_lc", np.array([c.sizes["vertex"] for c in curves], np.int32), {"units": "1", "long_name": "mesh vertices of this drop (the rest is padding)"})
+    ds["n_triangles"] = ("h0_over_lc", np.array([c.sizes["triangle"] for c in curves], np.int32), {"units": "1", "long_name": "mesh triangles of this drop (the rest is padding)"})
+    if shapes is not None:
+        beta = np.array([float(shapes.beta.sel(h0_over_lc=h, method="nearest")) for h in h0])
+        ds["beta"] = ("h0_over_lc", beta, {"units": "1", "long_name": "beta = z_c / h0 from the shape (Eq. 2)", "definition": shapes.attrs.get("beta_definition", "")})
+    keep = ("stretch_definition", "length_unit", "stress_unit", "film_height_lc", "cell_radius_lc", "formulation")
+    ds.attrs.update({k: curves[0].attrs[k] for k in keep})
+    ds.attrs["flag_meanings_status"] = STATUS_FLAG_MEANINGS
+    return ds
