@@ -71,7 +71,7 @@ rule fem_figure_drop_to_hair:
         fem=fem_settings(),
         shapes=shape_settings(),
     script:
-        "../../scripts/fem_figure_drops.py"
+        "../../scripts/fem_figure_drop_to_hair.py"
 
 
 rule fem_figure_stretching:
@@ -89,7 +89,7 @@ rule fem_figure_stretching:
         fem=fem_settings(),
         shapes=shape_settings(),
     script:
-        "../../scripts/fem_figure_drops.py"
+        "../../scripts/fem_figure_stretching.py"
 
 
 rule figure_drop_to_hair:
