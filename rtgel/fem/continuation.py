@@ -139,7 +139,6 @@ class _Path:
         self.i += 1
 
 
-
 class Continuation:
     """Follow the equilibrium from the stress-free drop (alpha = 0) through the requested alphas.
 
@@ -160,7 +159,7 @@ class Continuation:
     """
 
     def __init__(self, problem, alphas, settings: ContinuationSettings | None = None, save_alphas=(), on_save=None):
-        self.s = s = settings or ContinuationSettings()
+        self.settings = s = settings or ContinuationSettings()
         alphas = np.asarray(alphas, float)
         if alphas.ndim != 1 or len(alphas) == 0 or np.any(np.diff(alphas) <= 0) or alphas[0] < 0:
             raise ValueError("the requested alphas must be non-negative and strictly increasing")
@@ -213,8 +212,8 @@ class Continuation:
         return True
 
     def within_step_budget(self) -> bool:
-        if self.steps >= self.s.max_steps:
-            self.message = f"stopped: step limit {self.s.max_steps} reached at alpha = {self.alpha:.6g}"
+        if self.steps >= self.settings.max_steps:
+            self.message = f"stopped: step limit {self.settings.max_steps} reached at alpha = {self.alpha:.6g}"
             return False
         return True
 
@@ -251,7 +250,7 @@ class Continuation:
 
     def load_step(self) -> bool:
         """One step in alpha towards the next requested alpha; False when the path must stop."""
-        s, pb = self.s, self.problem
+        s, pb = self.settings, self.problem
         target = min(self.alpha + self.step, self.path.next_alpha)
         saved = pb.state()
         self.predict_load(target)
@@ -276,7 +275,7 @@ class Continuation:
         """Predictor at alpha = target: quadratic extrapolation through the last three converged
         states (no solve) if asked and available, else the tangent."""
         pb = self.problem
-        if len(self.load_history) >= 3 and self.s.predictor == "quadratic":
+        if len(self.load_history) >= 3 and self.settings.predictor == "quadratic":
             (a1, v1), (a2, v2), (a3, v3) = self.load_history
             l1 = (target - a2) * (target - a3) / ((a1 - a2) * (a1 - a3))
             l2 = (target - a1) * (target - a3) / ((a2 - a1) * (a2 - a3))
@@ -288,7 +287,7 @@ class Continuation:
 
     def accept_load_step(self, target, new_lam, its, res) -> None:
         """Record a converged load step, grow the step after an easy one, switch on a steep rise."""
-        s, path = self.s, self.path
+        s, path = self.settings, self.path
         self.tangent_valid = False
         slope = (new_lam - self.lam) / (target - self.alpha)
         self.alpha, self.lam = target, new_lam
@@ -315,7 +314,7 @@ class Continuation:
 
     def tip_step(self) -> bool:
         """One step of the controlled displacement; False when the path must stop."""
-        s, pb, path = self.s, self.problem, self.path
+        s, pb, path = self.settings, self.problem, self.path
         self.tip_steps += 1
         saved = pb.state()
         tip = self.control.InnerProduct(pb.gf.vec)
@@ -362,7 +361,7 @@ class Continuation:
 
     def retry_tip_step(self, saved) -> bool:
         """After a failed displacement step: back to `saved` with a shorter step, or stop."""
-        s = self.s
+        s = self.settings
         self.problem.restore(saved)
         self.failed += 1
         self.dtip *= s.shrink
@@ -389,7 +388,7 @@ class Continuation:
     def accept_tip_step(self, tip, new_lam, new_alpha, its, here) -> None:
         """Take the converged displacement step; back to load control on a gently rising branch,
         else adapt the displacement step (grow after an easy step, cap the load change)."""
-        s, path = self.s, self.path
+        s, path = self.settings, self.path
         local_slope = (new_lam - self.lam) / (new_alpha - self.alpha) if new_alpha != self.alpha else math.inf
         d_alpha = abs(new_alpha - self.alpha)
         self.alpha, self.lam = new_alpha, new_lam

@@ -40,6 +40,7 @@ class NeoHookeanCell(SaddlePointNewton):
     """The discrete saddle-point problem of one unit cell, with its state (u, p) and load alpha.
 
     `cell` is a rtgel.fem.cell.Cell; the drop height h0 (l_c) converts alpha into the body force.
+    The solver (newton, tangent, state, the inertia check) comes from rtgel.fem.newton.
     """
 
     def __init__(self, cell, newton: NewtonSettings | None = None):

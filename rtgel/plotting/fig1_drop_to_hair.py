@@ -3,7 +3,7 @@
 Top: the Young-Laplace drops (Eq. 5) after the instability step at Omega1, side by side at the
 pattern's wavelength 2 pi sqrt(2) l_c. Bottom: the same drops after the jump to Omega2, the FEM
 free surface (neo-Hookean, G from a Fig. 4 fit). Lengths in mm; a scale bar in mm. Reads the dataset
-of rule fem_figure_drop_to_hair (rtgel.figure_drops.stretched_drops).
+of rule fem_figure_drop_to_hair (rtgel.fem.figure_drops.stretched_drops).
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 B: the FEM shape of one drop after each speed step, coloured by the neo-Hookean strain-energy density
 2W/G on the deformed mesh, with the initial (Young-Laplace) profile in red. C: steady height h (mm)
 against the speed Omega (rpm) for each drop (FEM, solid), the steps marked, measured points where a
-measurement file is given. Reads the dataset of rule fem_figure_stretching (rtgel.figure_drops).
+measurement file is given. Reads the dataset of rule fem_figure_stretching (rtgel.fem.figure_drops).
 """
 
 from __future__ import annotations
