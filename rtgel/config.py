@@ -23,8 +23,9 @@ def settings_from_config(fem_cfg):
     `newton` and `continuation` are overrides of the dataclasses' defaults (absent or empty: the
     defaults, which are documented there).
     """
-    from .cell import MeshSpec
-    from .hyperelastic import ContinuationSettings, NewtonSettings
+    from .fem.cell import MeshSpec
+    from .fem.continuation import ContinuationSettings
+    from .fem.newton import NewtonSettings
 
     return (
         MeshSpec(**fem_cfg["mesh"]),

@@ -140,7 +140,7 @@ properties:
     required: [film_height, mesh, alpha_max, alpha_step, save_alpha, threads]
     properties:
       film_height: {$ref: "#/$defs/positive", description: film height below the drops (l_c)}
-      cell_radius: {$ref: "#/$defs/positive", description: "unit-cell radius (l_c); default rtgel.cell.CELL_RADIUS = pi sqrt(2), half the lattice wavelength"}
+      cell_radius: {$ref: "#/$defs/positive", description: "unit-cell radius (l_c); default rtgel.fem.cell.CELL_RADIUS = pi sqrt(2), half the lattice wavelength"}
       mesh:
         type: object
         additionalProperties: false
