@@ -33,7 +33,7 @@ def test_truncated_normal_solver_matches_the_initial_fit():
         for cut in (stats.DEFAULT_CUT, None):
             f = stats.fit_initial(x, cut=cut)
             L = None if cut is None else np.log(cut)
-            mu, s, _, H = stats._tn_solve(x.size, lx.sum(), lx @ lx, L, 0.5, 0.8)
+            mu, s, _, H = stats.lognormal.truncated_normal_ml(x.size, lx.sum(), lx @ lx, L, 0.5, 0.8)
             assert mu == pytest.approx(f.mu, abs=2e-8) and s == pytest.approx(f.sigma, abs=2e-8)
             # its Hessian gives the initial fit's standard errors (central differences there)
             se = np.sqrt(np.diag(np.linalg.inv(x.size * H)))
