@@ -17,6 +17,7 @@ import json
 import math
 
 from . import model, params, stats
+from .fits import PatternFit, fit_pattern, one_sided_note
 from .measurements import read_heights
 
 # Paper defaults: VPS-8 on the R = 63.6 mm cylinder at Omega1 = 400 rpm (Materials and Methods, Fig. 4).
@@ -70,7 +71,8 @@ def _process(args):
     return lc, g
 
 
-def fit_hairs(args) -> dict:
+def fit_hairs(args) -> PatternFit:
+    """The pattern of args.file fitted as the options say (joint with --drops, else mu, sigma fixed)."""
     lc, g = _process(args)
     y = read_heights(args.file, column=args.column, unit=args.unit, lc_m=lc)
     cut = None if args.no_cut else args.cut
@@ -78,31 +80,35 @@ def fit_hairs(args) -> dict:
         if args.mu is not None or args.sigma is not None:
             raise ValueError("pass either --drops (mu, sigma fitted jointly) or --mu/--sigma (held fixed), not both")
         drops = read_heights(args.drops, column=args.drops_column, unit=args.drops_unit, lc_m=lc)
-        fit = stats.fit_alpha_tilde_joint(y, drops, beta=args.beta, cut=cut, level=args.level)
-    else:
-        mu = stats.PAPER_MU if args.mu is None else args.mu
-        sigma = stats.PAPER_SIGMA if args.sigma is None else args.sigma
-        fit = stats.fit_alpha_tilde(y, beta=args.beta, mu=mu, sigma=sigma, cut=cut, level=args.level)
+        return fit_pattern(y, args.beta, lc, g, args.rho, drops=drops, cut=cut, level=args.level)
+    mu = stats.PAPER_MU if args.mu is None else args.mu
+    sigma = stats.PAPER_SIGMA if args.sigma is None else args.sigma
+    return fit_pattern(y, args.beta, lc, g, args.rho, mu=mu, sigma=sigma, cut=cut, level=args.level)
+
+
+def _summary(args, pf: PatternFit) -> dict:
+    """The numbers of the Eq. 3 fit, by name (the --json output)."""
+    fit = pf.fits["eq3"]
     out = {
         "file": args.file,
         "n": fit.n,
         "method": fit.method,
         "drops_file": args.drops,
         "n_drops": fit.n_drops,
-        "beta": args.beta,
+        "beta": pf.beta,
         "mu": fit.mu,
         "sigma": fit.sigma,
         "mu_se": fit.mu_se,
         "sigma_se": fit.sigma_se,
-        "cut_h0_over_lc": cut,
-        "level": args.level,
-        "lc_mm": lc * 1e3,
-        "g_eff_m_per_s2": g,
+        "cut_h0_over_lc": pf.cut,
+        "level": pf.level,
+        "lc_mm": pf.lc_m * 1e3,
+        "g_eff_m_per_s2": pf.g_eff_m_per_s2,
         "alpha_tilde": fit.alpha_tilde,
         "alpha_tilde_low": fit.ci_low,
         "alpha_tilde_high": fit.ci_high,
         "alpha_tilde_bias_corrected": fit.alpha_tilde_bc,
-        "beta_alpha_tilde": args.beta * fit.alpha_tilde,
+        "beta_alpha_tilde": pf.beta * fit.alpha_tilde,
         "ci_low_at_support_edge": fit.ci_low_at_edge,
         "estimate_at_support_edge": fit.mle_at_edge,
         "interval_one_sided": fit.interval_one_sided,
@@ -111,25 +117,26 @@ def fit_hairs(args) -> dict:
         "ks_statistic": fit.ks_statistic,
         "ks_pvalue": fit.ks_pvalue,
     }
-    if g is not None:
-        G, G_lo, G_hi = stats.shear_modulus_interval(fit, args.rho, g, lc)
-        out.update(G_Pa=G, G_low_Pa=G_lo, G_high_Pa=G_hi, G_bias_corrected_Pa=float(stats.shear_modulus(fit.alpha_tilde_bc, args.rho, g, lc)))
+    G = pf.shear_modulus("eq3")
+    if G is not None:
+        out.update(G_Pa=G[0], G_low_Pa=G[1], G_high_Pa=G[2], G_bias_corrected_Pa=pf.shear_modulus_bias_corrected("eq3"))
     return out
 
 
-def _table(r) -> str:
+def _table(r, fit) -> str:
+    """The --json numbers as a text table, with the one-sided wording of the fit."""
     pct = f"{100 * r['level']:g}%"
     one_sided = r["interval_one_sided"]
     a_note = " (low end: support edge)" if r["ci_low_at_support_edge"] else ""
     if one_sided:
-        a_note = " one-sided: estimate at the support edge"
+        a_note = " " + one_sided_note(fit, "alpha_tilde_interval")
     rows = [
         ("quantity", "estimate", f"{pct} interval"),
         ("alpha~", f"{r['alpha_tilde']:.4g}", f"[{r['alpha_tilde_low']:.4g}, {r['alpha_tilde_high']:.4g}]" + a_note),
     ]
     if "G_Pa" in r:
         if one_sided:
-            rows.append(("G (Pa)", f"{r['G_Pa']:.4g}", f"[{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}] one-sided: G <= G(alpha~_min)"))
+            rows.append(("G (Pa)", f"{r['G_Pa']:.4g}", f"[{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}] " + one_sided_note(fit, "G_interval")))
         else:
             rows.append(("G (Pa)", f"{r['G_Pa']:.4g}", f"[{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}]"))
     rows += [("alpha~ bias-corrected", f"{r['alpha_tilde_bias_corrected']:.4g}", "")]
@@ -150,9 +157,7 @@ def _table(r) -> str:
         if i == 0:
             lines.append("  ".join("-" * x for x in w))
     if one_sided:
-        lines.append(f"The estimate sits at the support edge alpha~_min = {r['alpha_tilde_min']:.5g}: no smaller alpha~ stretches a drop "
-                     "below the stability limit to the largest hair. The interval's low end is that hard bound (so G's high end is "
-                     "G itself), only its high end is a likelihood crossing; the estimate is biased low, see the bias-corrected value.")
+        lines.append(one_sided_note(fit, "explanation"))
     lines.append(f"KS statistic {r['ks_statistic']:.3g} (p = {r['ks_pvalue']:.3g}, optimistic: parameters fitted); log-likelihood {r['loglik']:.6g}"
                  + (" (drops + hairs)" if r["method"] == "joint" else ""))
     if "G_Pa" not in r:
@@ -161,9 +166,10 @@ def _table(r) -> str:
 
 
 def run(args) -> int:
-    r = fit_hairs(args)
+    pf = fit_hairs(args)
+    r = _summary(args, pf)
     if args.json:
         print(json.dumps({k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in r.items()}, indent=2))
     else:
-        print(_table(r))
+        print(_table(r, pf.fits["eq3"]))
     return 0

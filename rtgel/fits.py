@@ -8,6 +8,8 @@ rows of the summary table (dataset, fit, quantity, value, low, high, unit, note)
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import xarray as xr
 
@@ -146,103 +148,205 @@ METHOD_NOTES = {
     "fixed": "ML of alpha~ with mu, sigma held fixed",
 }
 
+#: Wording for an interval whose estimate sits at the support edge alpha~_min (``one_sided_note``).
+_ONE_SIDED = {
+    "G": ("one-sided: the estimate sits at the support edge alpha~_min = {a_min:.5g} (no smaller alpha~ "
+          "can stretch a drop below the stability limit to the largest hair), so G_high = G is the hard bound "
+          "G(alpha~_min), not a likelihood crossing; the bias-corrected alpha~ is {a_bc:.5g}"),
+    "alpha_tilde": "estimate at the support edge alpha~_min = {a_min:.5g}: the interval is one-sided [alpha~_min, high]",
+    "alpha_tilde_interval": "one-sided: estimate at the support edge",
+    "G_interval": "one-sided: G <= G(alpha~_min)",
+    "explanation": ("The estimate sits at the support edge alpha~_min = {a_min:.5g}: no smaller alpha~ stretches a drop "
+                    "below the stability limit to the largest hair. The interval's low end is that hard bound (so G's high end is "
+                    "G itself), only its high end is a likelihood crossing; the estimate is biased low, see the bias-corrected value."),
+}
+
 
 def one_sided_note(f: stats.AlphaTildeFit, what="G"):
-    """Note for an interval whose estimate sits at the support edge (empty otherwise)."""
+    """Note for an interval whose estimate sits at the support edge (empty otherwise).
+
+    what: 'G' or 'alpha_tilde' (the summary table's notes), 'G_interval' or 'alpha_tilde_interval' (a few
+    words beside an interval), 'explanation' (a paragraph under a table).
+    """
     if not f.interval_one_sided:
         return ""
-    if what == "G":
-        return (f"one-sided: the estimate sits at the support edge alpha~_min = {f.alpha_tilde_min:.5g} (no smaller alpha~ "
-                f"can stretch a drop below the stability limit to the largest hair), so G_high = G is the hard bound "
-                f"G(alpha~_min), not a likelihood crossing; the bias-corrected alpha~ is {f.alpha_tilde_bc:.5g}")
-    return f"estimate at the support edge alpha~_min = {f.alpha_tilde_min:.5g}: the interval is one-sided [alpha~_min, high]"
+    return _ONE_SIDED[what].format(a_min=f.alpha_tilde_min, a_bc=f.alpha_tilde_bc)
+
+
+@dataclass(frozen=True)
+class PatternFit:
+    """alpha~ and G of one hair pattern (Eq. 4): the Eq. 3 fit ('eq3') and, given an FEM surface, its fit ('fem').
+
+    mu, sigma: the initial values given (held fixed by the 'fixed' method; for the record with 'joint', whose
+    fits carry their own). Process numbers: l_c (m), g_eff (m/s^2; None: no G), rho (kg/m^3).
+    """
+
+    y: np.ndarray
+    fits: dict
+    transforms: dict
+    method: str
+    beta: float
+    mu: float
+    sigma: float
+    cut: float | None
+    level: float
+    n_drops: int
+    lc_m: float
+    g_eff_m_per_s2: float | None
+    rho_kg_per_m3: float | None
+
+    def fitted(self, key):
+        """True when the fit found an estimate (no estimate: no G, no density)."""
+        return bool(np.isfinite(self.fits[key].alpha_tilde))
+
+    def shear_modulus(self, key):
+        """(G, G_low, G_high) in Pa (NaN without an estimate); None without g_eff."""
+        if self.g_eff_m_per_s2 is None:
+            return None
+        if not self.fitted(key):
+            return (np.nan,) * 3
+        return stats.shear_modulus_interval(self.fits[key], self.rho_kg_per_m3, self.g_eff_m_per_s2, self.lc_m)
+
+    def shear_modulus_bias_corrected(self, key):
+        """G (Pa) from the bias-corrected alpha~ (NaN without an estimate); None without g_eff."""
+        if self.g_eff_m_per_s2 is None:
+            return None
+        if not self.fitted(key):
+            return np.nan
+        return float(stats.shear_modulus(self.fits[key].alpha_tilde_bc, self.rho_kg_per_m3, self.g_eff_m_per_s2, self.lc_m))
+
+    def density(self, key, y):
+        """The fitted hair density of Eq. 4 at heights y (NaN without an estimate)."""
+        f = self.fits[key]
+        if not self.fitted(key):
+            return np.full(np.size(y), np.nan)
+        return stats.HairDistribution(f.alpha_tilde, mu=f.mu, sigma=f.sigma, cut=self.cut, transform=self.transforms[key]).pdf(y)
+
+
+def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=stats.PAPER_MU, sigma=stats.PAPER_SIGMA,
+                drops=None, cut=stats.DEFAULT_CUT, fem=None, fem_extrapolate=None, level=0.95, bounds=(1e-3, 60.0)) -> PatternFit:
+    """alpha~ (and G, given g_eff) of hair heights y = h/l_c by maximum likelihood (Eq. 4), with Eq. 3 and an FEM surface.
+
+    drops: the initial pattern's drop heights h0/l_c. Given, alpha~ is fitted jointly with mu, sigma
+    (``stats.fit_alpha_tilde_joint``, the interval carries their error); None, mu and sigma are held fixed
+    (``stats.fit_alpha_tilde``). fem: the FEM family dataset (``stats.fem_stretch_table``); given, alpha~ is
+    fitted with the FEM surface too, continued beyond its converged range as fem_extrapolate says (None or
+    'none': not continued; 'eq3').
+    """
+    method = "fixed" if drops is None else "joint"
+
+    def fit(transform):
+        if method == "joint":
+            return stats.fit_alpha_tilde_joint(y, drops, cut=cut, level=level, bounds=bounds, transform=transform)
+        return stats.fit_alpha_tilde(y, mu=mu, sigma=sigma, cut=cut, level=level, bounds=bounds, transform=transform)
+
+    transforms = {"eq3": stats.Eq3Transform(beta)}
+    fits = {"eq3": fit(transforms["eq3"])}
+    if fem is not None:
+        extrapolate = None if fem_extrapolate in (None, "none") else fem_extrapolate
+        transforms["fem"] = stats.SurfaceTransform(*stats.fem_stretch_table(fem), extrapolate=extrapolate)
+        fits["fem"] = fit(transforms["fem"])
+    return PatternFit(
+        y=np.asarray(y, float), fits=fits, transforms=transforms, method=method, beta=beta, mu=mu, sigma=sigma, cut=cut,
+        level=level, n_drops=0 if drops is None else int(np.size(drops)), lc_m=lc_m, g_eff_m_per_s2=g_eff_m_per_s2,
+        rho_kg_per_m3=rho_kg_per_m3,
+    )
 
 
 def hair_fits(name, y, beta, beta_note, mu, sigma, cut, exp, level=0.95, bounds=(1e-3, 60.0), fem=None, fem_extrapolate=None, truth=None, drops=None):
-    """alpha~ and G of one hair pattern with Eq. 3 (and with the FEM surface if given): (dataset, rows).
-
-    drops: the initial pattern's drop heights h0/l_c. Given, alpha~ is fitted jointly with mu, sigma
-    (``stats.fit_alpha_tilde_joint``; mu, sigma are then only the initial fit's values, for the record);
-    None, mu and sigma are held fixed (``stats.fit_alpha_tilde``). The dataset's attribute fit_method says which.
-    """
+    """``fit_pattern`` with the process numbers of an experiment dict, laid out by ``pattern_tables``: (dataset, rows)."""
     lc, g, rho = process_numbers(exp)
-    method = "fixed" if drops is None else "joint"
+    pf = fit_pattern(y, beta, lc, g, rho, mu=mu, sigma=sigma, drops=drops, cut=cut, fem=fem, fem_extrapolate=fem_extrapolate, level=level, bounds=bounds)
+    return pattern_tables(name, pf, beta_note, truth)
 
-    def fit(**kw):
-        if method == "joint":
-            return stats.fit_alpha_tilde_joint(y, drops, cut=cut, level=level, bounds=bounds, **kw)
-        return stats.fit_alpha_tilde(y, mu=mu, sigma=sigma, cut=cut, level=level, bounds=bounds, **kw)
 
-    fits = {"eq3": fit(beta=beta)}
-    if fem is not None:
-        tr = stats.SurfaceTransform(*stats.fem_stretch_table(fem), extrapolate=None if fem_extrapolate in (None, "none") else fem_extrapolate)
-        fits["fem"] = fit(transform=tr)
+_LABELS = {"eq3": "Eq. 3", "fem": "FEM surface"}
+
+
+def _fit_variables(pf: PatternFit, key, grid):
+    """The dataset variables of one fit (alpha~, its interval and edge, likelihood, mu, sigma, density, G)."""
+    f, label, level = pf.fits[key], _LABELS[key], pf.level
+    mu_how = "fitted jointly" if pf.method == "joint" else "held fixed"
+    data = {
+        f"alpha_tilde_{key}": _scalar(f.alpha_tilde, "1", f"ML alpha~ = rho g_eff l_c / G ({label})"),
+        f"alpha_tilde_{key}_low": _scalar(f.ci_low, "1", f"{level:g} profile-likelihood interval, low ({label})"),
+        f"alpha_tilde_{key}_high": _scalar(f.ci_high, "1", f"{level:g} profile-likelihood interval, high ({label})"),
+        f"alpha_tilde_{key}_bc": _scalar(f.alpha_tilde_bc, "1", f"alpha~ with the support-edge bias removed ({label})"),
+        f"loglik_{key}": _scalar(f.loglik, "1", f"maximised log-likelihood ({label}; joint fit: drops + hairs)"),
+        f"aic_{key}": _scalar(f.aic, "1", f"AIC = 2 k - 2 loglik, k = {f.k} ({label})"),
+        f"ks_{key}": _scalar(f.ks_statistic, "1", f"KS statistic ({label})"),
+        f"alpha_tilde_{key}_min": _scalar(f.alpha_tilde_min, "1", f"support edge alpha~_min: the largest hair from a drop at the cut ({label})"),
+        f"alpha_tilde_{key}_at_edge": _scalar(float(f.mle_at_edge), "1", f"1 if the estimate sits at the support edge alpha~_min (one-sided interval) ({label})"),
+        f"mu_{key}": _scalar(f.mu, "1", f"mu of log(h0/l_c) used by the hair density ({mu_how}; {label})"),
+        f"sigma_{key}": _scalar(f.sigma, "1", f"sigma of log(h0/l_c) used by the hair density ({mu_how}; {label})"),
+        f"loglik_hairs_{key}": _scalar(f.loglik_hairs, "1", f"log-likelihood of the hairs alone at the estimate ({label})"),
+    }
+    if pf.method == "joint":
+        data[f"mu_{key}_se"] = _scalar(f.mu_se, "1", f"standard error of the joint mu (observed information, alpha~ at its estimate; {label})")
+        data[f"sigma_{key}_se"] = _scalar(f.sigma_se, "1", f"standard error of the joint sigma (observed information, alpha~ at its estimate; {label})")
+    data[f"pdf_{key}"] = ("y_over_lc", pf.density(key, grid), {"units": "1", "long_name": f"fitted hair density of Eq. 4 ({label})"})
+    G = pf.shear_modulus(key)
+    if G is not None:
+        data[f"G_{key}"] = _scalar(G[0], "Pa", f"shear modulus G = rho g_eff l_c / alpha~ ({label})")
+        data[f"G_{key}_low"] = _scalar(G[1], "Pa", f"{level:g} interval of G, low ({label})")
+        data[f"G_{key}_high"] = _scalar(G[2], "Pa", f"{level:g} interval of G, high ({label}; = G(alpha~_low), the hard bound G(alpha~_min) when the estimate sits at the support edge)")
+        data[f"G_{key}_bc"] = _scalar(pf.shear_modulus_bias_corrected(key), "Pa", f"G from the bias-corrected alpha~ ({label})")
+    return data
+
+
+def _fit_rows(name, pf: PatternFit, key, beta_note):
+    """The summary-table rows of one fit."""
+    f, level, joint = pf.fits[key], pf.level, pf.method == "joint"
+    edge = " (low end at the support edge)" if f.ci_low_at_edge else ""
+    one_sided = one_sided_note(f, "alpha_tilde") if pf.fitted(key) else ""
+    rows = [
+        _row(name, key, "alpha_tilde", f.alpha_tilde, f.ci_low, f.ci_high, "1", f"ML, {level:g} profile likelihood{edge}; beta: {beta_note if key == 'eq3' else 'FEM surface'}; method: {METHOD_NOTES[pf.method]}" + (f"; {one_sided}" if one_sided else "")),
+        _row(name, key, "alpha_tilde_bias_corrected", f.alpha_tilde_bc),
+        _row(name, key, "alpha_tilde_min", f.alpha_tilde_min, note="support edge: the largest hair from a drop at the cut"),
+    ]
+    if joint:
+        wald = f"joint with the hairs, {f.n_drops} drops; 95% Wald at fixed alpha~"
+        rows.append(_row(name, key, "mu_joint", f.mu, f.mu - 1.96 * f.mu_se, f.mu + 1.96 * f.mu_se, note=wald))
+        rows.append(_row(name, key, "sigma_joint", f.sigma, f.sigma - 1.96 * f.sigma_se, f.sigma + 1.96 * f.sigma_se, note=wald))
+    if key == "eq3":
+        rows.append(_row(name, key, "beta", pf.beta, note=beta_note))
+        rows.append(_row(name, key, "beta_alpha_tilde", pf.beta * f.alpha_tilde, pf.beta * f.ci_low, pf.beta * f.ci_high, note="the identified product"))
+    G = pf.shear_modulus(key)
+    if G is not None:
+        G_note = one_sided_note(f, "G") if pf.fitted(key) else ""
+        rows.append(_row(name, key, "G", *G, "Pa", f"method: {pf.method}" + (f"; {G_note}" if G_note else "")))
+        rows.append(_row(name, key, "G_bias_corrected", pf.shear_modulus_bias_corrected(key), unit="Pa", note="from the bias-corrected alpha~"))
+    rows.append(_row(name, key, "loglik", f.loglik, note="drops + hairs" if joint else "hairs"))
+    rows.append(_row(name, key, "aic", f.aic, note=f"k = {f.k} ({'alpha~, mu, sigma' if joint else 'alpha~'})"))
+    rows.append(_row(name, key, "ks_statistic", f.ks_statistic, note=f"p = {f.ks_pvalue:.3g} (optimistic)"))
+    return rows
+
+
+def pattern_tables(name, pf: PatternFit, beta_note, truth=None):
+    """One pattern's fits as the fit_G dataset and summary-table rows: (dataset, rows).
+
+    truth: the generating parameters of a synthetic set (recorded as attributes and rows).
+    """
+    grid = np.linspace(1e-3, 1.2 * float(np.max(pf.y)), 400)
     data, rows = {}, []
-    y_max = float(np.max(y))
-    grid = np.linspace(1e-3, 1.2 * y_max, 400)
-    mnote = METHOD_NOTES[method]
-    for key, f in fits.items():
-        label = "Eq. 3" if key == "eq3" else "FEM surface"
-        data[f"alpha_tilde_{key}"] = _scalar(f.alpha_tilde, "1", f"ML alpha~ = rho g_eff l_c / G ({label})")
-        data[f"alpha_tilde_{key}_low"] = _scalar(f.ci_low, "1", f"{level:g} profile-likelihood interval, low ({label})")
-        data[f"alpha_tilde_{key}_high"] = _scalar(f.ci_high, "1", f"{level:g} profile-likelihood interval, high ({label})")
-        data[f"alpha_tilde_{key}_bc"] = _scalar(f.alpha_tilde_bc, "1", f"alpha~ with the support-edge bias removed ({label})")
-        data[f"loglik_{key}"] = _scalar(f.loglik, "1", f"maximised log-likelihood ({label}; joint fit: drops + hairs)")
-        data[f"aic_{key}"] = _scalar(f.aic, "1", f"AIC = 2 k - 2 loglik, k = {f.k} ({label})")
-        data[f"ks_{key}"] = _scalar(f.ks_statistic, "1", f"KS statistic ({label})")
-        data[f"alpha_tilde_{key}_min"] = _scalar(f.alpha_tilde_min, "1", f"support edge alpha~_min: the largest hair from a drop at the cut ({label})")
-        data[f"alpha_tilde_{key}_at_edge"] = _scalar(float(f.mle_at_edge), "1", f"1 if the estimate sits at the support edge alpha~_min (one-sided interval) ({label})")
-        data[f"mu_{key}"] = _scalar(f.mu, "1", f"mu of log(h0/l_c) used by the hair density ({'fitted jointly' if method == 'joint' else 'held fixed'}; {label})")
-        data[f"sigma_{key}"] = _scalar(f.sigma, "1", f"sigma of log(h0/l_c) used by the hair density ({'fitted jointly' if method == 'joint' else 'held fixed'}; {label})")
-        data[f"loglik_hairs_{key}"] = _scalar(f.loglik_hairs, "1", f"log-likelihood of the hairs alone at the estimate ({label})")
-        if method == "joint":
-            data[f"mu_{key}_se"] = _scalar(f.mu_se, "1", f"standard error of the joint mu (observed information, alpha~ at its estimate; {label})")
-            data[f"sigma_{key}_se"] = _scalar(f.sigma_se, "1", f"standard error of the joint sigma (observed information, alpha~ at its estimate; {label})")
-        ok = np.isfinite(f.alpha_tilde)
-        pdf = stats.HairDistribution(f.alpha_tilde, mu=f.mu, sigma=f.sigma, cut=cut, transform=stats.Eq3Transform(beta) if key == "eq3" else tr).pdf(grid) if ok else np.full(grid.size, np.nan)
-        data[f"pdf_{key}"] = ("y_over_lc", pdf, {"units": "1", "long_name": f"fitted hair density of Eq. 4 ({label})"})
-        edge = " (low end at the support edge)" if f.ci_low_at_edge else ""
-        one_sided = one_sided_note(f, "alpha_tilde") if ok else ""
-        rows.append(_row(name, key, "alpha_tilde", f.alpha_tilde, f.ci_low, f.ci_high, "1", f"ML, {level:g} profile likelihood{edge}; beta: {beta_note if key == 'eq3' else 'FEM surface'}; method: {mnote}" + (f"; {one_sided}" if one_sided else "")))
-        rows.append(_row(name, key, "alpha_tilde_bias_corrected", f.alpha_tilde_bc))
-        rows.append(_row(name, key, "alpha_tilde_min", f.alpha_tilde_min, note="support edge: the largest hair from a drop at the cut"))
-        if method == "joint":
-            rows.append(_row(name, key, "mu_joint", f.mu, f.mu - 1.96 * f.mu_se, f.mu + 1.96 * f.mu_se, note=f"joint with the hairs, {f.n_drops} drops; 95% Wald at fixed alpha~"))
-            rows.append(_row(name, key, "sigma_joint", f.sigma, f.sigma - 1.96 * f.sigma_se, f.sigma + 1.96 * f.sigma_se, note=f"joint with the hairs, {f.n_drops} drops; 95% Wald at fixed alpha~"))
-        if key == "eq3":
-            rows.append(_row(name, key, "beta", beta, note=beta_note))
-            rows.append(_row(name, key, "beta_alpha_tilde", beta * f.alpha_tilde, beta * f.ci_low, beta * f.ci_high, note="the identified product"))
-        if g is not None:
-            G, G_lo, G_hi = stats.shear_modulus_interval(f, rho, g, lc) if ok else (np.nan,) * 3
-            G_bc = float(stats.shear_modulus(f.alpha_tilde_bc, rho, g, lc)) if ok else np.nan
-            data[f"G_{key}"] = _scalar(G, "Pa", f"shear modulus G = rho g_eff l_c / alpha~ ({label})")
-            data[f"G_{key}_low"] = _scalar(G_lo, "Pa", f"{level:g} interval of G, low ({label})")
-            data[f"G_{key}_high"] = _scalar(G_hi, "Pa", f"{level:g} interval of G, high ({label}; = G(alpha~_low), the hard bound G(alpha~_min) when the estimate sits at the support edge)")
-            data[f"G_{key}_bc"] = _scalar(G_bc, "Pa", f"G from the bias-corrected alpha~ ({label})")
-            G_note = one_sided_note(f, "G") if ok else ""
-            rows.append(_row(name, key, "G", G, G_lo, G_hi, "Pa", f"method: {method}" + (f"; {G_note}" if G_note else "")))
-            rows.append(_row(name, key, "G_bias_corrected", G_bc, unit="Pa", note="from the bias-corrected alpha~"))
-        rows.append(_row(name, key, "loglik", f.loglik, note="drops + hairs" if method == "joint" else "hairs"))
-        rows.append(_row(name, key, "aic", f.aic, note=f"k = {f.k} ({'alpha~, mu, sigma' if method == 'joint' else 'alpha~'})"))
-        rows.append(_row(name, key, "ks_statistic", f.ks_statistic, note=f"p = {f.ks_pvalue:.3g} (optimistic)"))
-    if "fem" in fits:
-        d = fits["fem"].aic - fits["eq3"].aic
+    for key in pf.fits:
+        data.update(_fit_variables(pf, key, grid))
+        rows += _fit_rows(name, pf, key, beta_note)
+    if "fem" in pf.fits:
+        d = pf.fits["fem"].aic - pf.fits["eq3"].aic
         data["delta_aic_fem_minus_eq3"] = _scalar(d, "1", "AIC(FEM surface) - AIC(Eq. 3); negative favours the FEM transform")
         rows.append(_row(name, "compare", "delta_aic_fem_minus_eq3", d, note="negative favours the FEM transform"))
-    data["h_over_lc"] = ("sample", np.asarray(y, float), {"units": "1", "long_name": "hair height h/l_c (data)"})
-    attrs = {"fit_method": method, "fit_method_note": mnote, "n_drops": 0 if drops is None else int(np.size(drops)),
-             "dataset": name, "beta": beta, "beta_source": beta_note, "mu": mu, "sigma": sigma, "cut_h0_over_lc": "none" if cut is None else cut, "lc_m": lc, "g_eff_m_per_s2": "none" if g is None else g}
+    data["h_over_lc"] = ("sample", pf.y, {"units": "1", "long_name": "hair height h/l_c (data)"})
+    attrs = {"fit_method": pf.method, "fit_method_note": METHOD_NOTES[pf.method], "n_drops": pf.n_drops, "dataset": name,
+             "beta": pf.beta, "beta_source": beta_note, "mu": pf.mu, "sigma": pf.sigma, "cut_h0_over_lc": "none" if pf.cut is None else pf.cut,
+             "lc_m": pf.lc_m, "g_eff_m_per_s2": "none" if pf.g_eff_m_per_s2 is None else pf.g_eff_m_per_s2}
     if truth:
         attrs.update({f"true_{k}": v for k, v in truth.items()})
         attrs["synthetic"] = "true"
         for k, v in truth.items():
             rows.append(_row(name, "truth", k, v, note="synthetic: the value the set was drawn with"))
-    ds = xr.Dataset(
-        data,
-        coords={
-            "y_over_lc": ("y_over_lc", grid, {"units": "1", "long_name": "hair height h/l_c (density grid)"}),
-            "sample": ("sample", np.arange(len(y)), {"units": "1", "long_name": "sample index"}),
-        },
-        attrs=attrs,
-    )
-    return ds, rows
+    coords = {
+        "y_over_lc": ("y_over_lc", grid, {"units": "1", "long_name": "hair height h/l_c (density grid)"}),
+        "sample": ("sample", np.arange(len(pf.y)), {"units": "1", "long_name": "sample index"}),
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs), rows

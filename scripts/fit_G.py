@@ -8,13 +8,13 @@ import pandas as pd
 
 from rtgel import stats
 from rtgel.datasets import atomic_path, read_dataset, write_dataset
-from rtgel.fits import hair_fits, process_numbers, select_beta
+from rtgel.fits import fit_pattern, pattern_tables, process_numbers, select_beta
 from rtgel.measurements import read_heights
 
 p = snakemake.params
 cfg = p.fit
 name = snakemake.wildcards.dataset
-lc = process_numbers(p.experiment)[0]
+lc, g, rho = process_numbers(p.experiment)
 y = read_heights(snakemake.input.heights, lc_m=lc, **p.spec)
 cut = float(read_dataset(snakemake.input.shapes).attrs["stability_limit_h0_over_lc"]) if cfg["cut_at_stability_limit"] else None
 # A fitted initial set (a data set, not 'paper'): alpha~ is fitted jointly with mu, sigma on its drops and the
@@ -28,10 +28,11 @@ else:
     drops = None
 beta, note = select_beta(read_dataset(snakemake.input.beta), cfg["beta_source"], cfg["beta_value"])
 fem = read_dataset(snakemake.input.fem[0]) if snakemake.input.fem else None
-ds, rows = hair_fits(
-    name, y, beta, note, mu, sigma, cut, p.experiment, level=cfg["ci_level"], bounds=cfg["alpha_tilde_bounds"],
-    fem=fem, fem_extrapolate=cfg["fem_extrapolate"], truth=dict(p.truth), drops=drops,
+fit = fit_pattern(
+    y, beta, lc, g, rho, mu=mu, sigma=sigma, drops=drops, cut=cut, fem=fem, fem_extrapolate=cfg["fem_extrapolate"],
+    level=cfg["ci_level"], bounds=cfg["alpha_tilde_bounds"],
 )
+ds, rows = pattern_tables(name, fit, note, truth=dict(p.truth))
 write_dataset(ds, snakemake.output.nc, rule="fit_G", params={"dataset": name, "experiment": dict(p.experiment), **cfg})
 with atomic_path(snakemake.output.csv) as tmp:
     pd.DataFrame(rows).to_csv(tmp, index=False, float_format="%.8g")

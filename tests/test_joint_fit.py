@@ -215,3 +215,45 @@ def test_cli_drops_option_runs_the_joint_fit(tmp_path, capsys):
     assert "not both" in capsys.readouterr().err
     assert main(["fit-hairs", str(ph), "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["method"] == "fixed"
+
+
+def test_fit_pattern_is_the_one_path_of_the_cli_and_the_dataset(tmp_path, capsys):
+    """Reference: fit_pattern itself. The fit-hairs --json numbers and the fit_G dataset are read off one
+    fit_pattern result, bit for bit, and the one-sided wording is the result's."""
+    from rtgel.fits import fit_pattern, one_sided_note, pattern_tables
+    from rtgel.measurements import read_heights
+
+    sets = synthetic_sets(load_config()["synthetic"], stats.DEFAULT_CUT)
+    ph, pd_ = tmp_path / "hairs.csv", tmp_path / "drops.csv"
+    write_heights(ph, sets["synthetic_fig4c_vps8"][0], ["synthetic"])
+    write_heights(pd_, sets["synthetic_initial"][0], ["synthetic"], column="h0_over_lc")
+    lc = float(params.capillary_length(0.021, 1070.0, 0.0636, 400.0))
+    g = float(params.acceleration_jump(0.0636, 400.0, 700.0))
+    y, x = read_heights(ph, lc_m=lc), read_heights(pd_, lc_m=lc)
+    pf = fit_pattern(y, 0.29, lc, g, 1070.0, drops=x)
+    assert main(["fit-hairs", str(ph), "--drops", str(pd_), "--omega2", "700", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    f = pf.fits["eq3"]
+    assert (out["alpha_tilde"], out["alpha_tilde_low"], out["alpha_tilde_high"]) == (f.alpha_tilde, f.ci_low, f.ci_high)
+    assert (out["G_Pa"], out["G_low_Pa"], out["G_high_Pa"]) == pf.shear_modulus("eq3")
+    ds, rows = pattern_tables("p", pf, "configured value")
+    assert float(ds["G_eq3_high"]) == pf.shear_modulus("eq3")[2] and float(ds["mu_eq3"]) == f.mu
+    assert f.interval_one_sided and one_sided_note(f, "G") in next(r for r in rows if r["quantity"] == "G")["note"]
+
+
+def test_a_pattern_no_alpha_tilde_can_produce_is_a_failed_fit():
+    """Reference: the failed-fit contract (NaN estimates, log-likelihood -inf, AIC inf, the method and the given
+    mu, sigma kept), here with an upper bound below the support edge alpha~_min; no G and no density follow."""
+    from rtgel.fits import fit_pattern, one_sided_note
+
+    y = stats.HairDistribution(6.36).rvs(380, random_state=2)
+    x = stats.TruncatedLogNormal().rvs(754, random_state=3)
+    ff = stats.fit_alpha_tilde(y, mu=0.05, bounds=(1e-3, 0.5))
+    fj = stats.fit_alpha_tilde_joint(y, x, bounds=(1e-3, 0.5))
+    for f, method in ((ff, "fixed"), (fj, "joint")):
+        assert np.isnan(f.alpha_tilde) and np.isnan(f.ci_low) and np.isnan(f.ci_high)
+        assert f.loglik == -np.inf and f.aic == np.inf and f.method == method and f.alpha_tilde_min > 0.5
+    assert ff.mu == 0.05 and np.isnan(fj.mu) and fj.n_drops == 754
+    pf = fit_pattern(y, 0.29, 4e-4, 500.0, 1070.0, bounds=(1e-3, 0.5))
+    assert all(np.isnan(pf.shear_modulus("eq3"))) and np.all(np.isnan(pf.density("eq3", [1.0, 2.0])))
+    assert one_sided_note(pf.fits["eq3"]) == ""
