@@ -3,7 +3,8 @@
 The rules' scripts (scripts/synthetic_data.py, fit_*.py) only read Snakemake's inputs and call these.
 Statistics: rtgel.stats (Eq. 4); these functions add the bookkeeping (which beta, which drop set,
 the process parameters) and lay the numbers out as xarray datasets with units and long names, and as
-rows of the summary table (dataset, fit, quantity, value, low, high, unit, note).
+rows of the summary table (dataset, fit, quantity, value, low, high, unit, note). One pattern of hairs
+is fitted by ``fit_pattern`` only: the fit_G rule (``pattern_tables``) and `fit-hairs` read its result.
 """
 
 from __future__ import annotations

@@ -17,7 +17,7 @@ from .alpha_fits import (
 )
 from .beta import beta_from_curve, interpolate_in_h0, reference_h0
 from .hairs import HairDistribution, hair_loglike
-from .intervals import edge_bias, edge_information_ratio, lr_threshold, profile_interval
+from .intervals import edge_bias, edge_information_ratio, lr_threshold
 from .lognormal import DEFAULT_CUT, PAPER_MU, PAPER_SIGMA, LogNormalFit, TruncatedLogNormal, fit_initial
 from .transforms import Eq3Transform, SurfaceTransform, fem_stretch_table
 
@@ -42,7 +42,6 @@ __all__ = [
     "hair_loglike",
     "interpolate_in_h0",
     "lr_threshold",
-    "profile_interval",
     "reference_h0",
     "shear_modulus",
     "shear_modulus_interval",

@@ -161,7 +161,7 @@ def fit_alpha_tilde(
     def edge_stats(a_hat):
         if cut is None:
             return np.inf, np.inf
-        return edge_information_ratio(y, a_hat, a_min, transform, mu, sigma, cut, ll, True)
+        return edge_information_ratio(y, a_hat, a_min, transform, mu, sigma, cut, ll)
 
     r = profile_interval(ll, a_min, lo, hi, level, edge_stats)
     ks_stat, ks_p = _ks_test(y, r["alpha_tilde"], mu, sigma, cut, transform) if ks else (_NAN, _NAN)
@@ -263,7 +263,7 @@ def fit_alpha_tilde_joint(
         _, mu, s, _ = J.profile_point(a_hat)
         if cut is None:
             return np.inf, np.inf
-        return edge_information_ratio(y, a_hat, a_min, transform, mu, s, cut, J.profile, True)
+        return edge_information_ratio(y, a_hat, a_min, transform, mu, s, cut, J.profile)
 
     r = profile_interval(J.profile, a_min, lo, hi, level, edge_stats)
     _, mu, s, H = J.profile_point(r["alpha_tilde"])

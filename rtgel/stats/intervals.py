@@ -73,10 +73,11 @@ def edge_bias(rho):
     return float(np.interp(np.log10(max(rho, 1e-4)), log_rho, bias))
 
 
-def edge_information_ratio(y, a_hat, a_min, transform, mu, sigma, cut, ll, return_drift=False):
+def edge_information_ratio(y, a_hat, a_min, transform, mu, sigma, cut, ll):
     """rho = I / (n kappa)^2 at the fit: I the curvature of the (smooth) log-likelihood above the edge,
     n kappa = n p(cut) (d f(cut)/d alpha~) / f'(cut) the rate at which the support edge moves past the
-    largest hair (the mean slope of the log-likelihood that the edge induces)."""
+    largest hair (the mean slope of the log-likelihood that the edge induces). Returns (rho, n kappa);
+    (inf, inf) when the drift is not positive (the edge does not bind)."""
     n = y.size
     h = 1e-4 * max(a_hat, 1e-3)
     a_c = max(a_hat, a_min * (1 + 1e-9)) + 2 * h
@@ -89,9 +90,9 @@ def edge_information_ratio(y, a_hat, a_min, transform, mu, sigma, cut, ll, retur
     px = float(TruncatedLogNormal(mu, sigma, cut).pdf(cut))
     drift = n * px * fa / fx
     if not (np.isfinite(curv) and np.isfinite(drift)) or drift <= 0:
-        return (np.inf, np.inf) if return_drift else np.inf
+        return np.inf, np.inf
     rho = float(max(curv, 0.0) / drift**2)
-    return (rho, float(drift)) if return_drift else rho
+    return rho, float(drift)
 
 
 def profile_interval(ll, a_min, lo, hi, level, edge_stats):
