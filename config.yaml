@@ -99,7 +99,7 @@ fit:
 measurements: []
 
 # Finite elements (paper Figs. 2-3): each seed drop on its film, axisymmetric incompressible
-# neo-Hookean, stretched by the body force alpha = rho g_eff h0 / G (rtgel.cell, rtgel.hyperelastic).
+# neo-Hookean, stretched by the body force alpha = rho g_eff h0 / G (rtgel.fem).
 # Lengths in l_c; alpha dimensionless.
 fem:
   film_height: 0.05                  # film below the drops (l_c), paper Materials and Methods
@@ -114,7 +114,7 @@ fem:
     order: 2                         # displacement order (pressure order - 1), geometry curving order
     # root zone r <= root_zone_r h0, z <= root_zone_z h0 (the hair's root above the bonded film, where the
     # strain concentrates at large alpha): elements of refine_root_zone times the drop's size (>= root_zone_hmin).
-    # Off (0) by default: it refines lambda at large alpha but shortens the continuation (see rtgel.cell).
+    # Off (0) by default: it refines lambda at large alpha but shortens the continuation (see rtgel.fem.cell).
     root_zone_r: 0.0
     root_zone_z: 0.0
     refine_root_zone: 1.0

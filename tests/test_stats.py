@@ -190,7 +190,7 @@ def test_fem_surface_with_shape_dependent_beta_wins_on_its_own_data():
 
 
 def test_fem_table_reads_status_codes():
-    """Reference: the FEM dataset convention of rtgel.hyperelastic (status 0 converged, 1 not reached, 2 past a
+    """Reference: the FEM dataset convention of rtgel.fem.continuation (status 0 converged, 1 not reached, 2 past a
     limit point): only status-0 points enter."""
     import xarray as xr
 

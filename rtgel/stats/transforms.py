@@ -14,10 +14,8 @@ from scipy import optimize
 from scipy.interpolate import PchipInterpolator
 
 from .. import model
+from ..fem.continuation import STATUS_CONVERGED
 from .lognormal import DEFAULT_CUT
-
-#: status of a converged point in the FEM curve datasets (flag_values of their status variable)
-FEM_STATUS_CONVERGED = 0
 
 
 class Eq3Transform:
@@ -190,6 +188,6 @@ def fem_stretch_table(ds):
     datasets write them; only status-converged points enter (not_reached and past_limit_point do not).
     """
     lam = np.array(ds["stretch"].transpose("h0_over_lc", "alpha").values, dtype=float)
-    converged = ds["status"].transpose("h0_over_lc", "alpha").values == FEM_STATUS_CONVERGED
+    converged = ds["status"].transpose("h0_over_lc", "alpha").values == STATUS_CONVERGED
     lam = np.where(converged, lam, np.nan)
     return np.asarray(ds["h0_over_lc"].values, float), np.asarray(ds["alpha"].values, float), lam
