@@ -1,6 +1,6 @@
 """Datasets: NetCDF writing and reading with units, long names and provenance.
 
-Conventions (DESIGN.md): CF-style `units` and `long_name` on every variable and coordinate; global
+Conventions (docs/design.md#conventions): CF-style `units` and `long_name` on every variable and coordinate; global
 attributes name the generating rule, a hash of the parameters it was given and the versions of the
 packages involved; no timestamps anywhere, so identical inputs give identical files. Files are
 written atomically: to a temporary name in the same folder, then renamed, so an interrupted job

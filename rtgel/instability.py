@@ -8,7 +8,7 @@ the centrifugal acceleration g = R Omega1^2 pointing away from the cylinder. In 
 
 maximal at k* = 1 / (sqrt(2) l_c), i.e. the pattern wavelength 2 pi sqrt(2) l_c (paper, main text),
 with the growth time tau = 1 / sigma(k*) = 12 eta l_c^4 / (gamma delta0^3) (the paper's text prints
-l_c^2, which is dimensionally wrong; see PHYSICS.md).
+l_c^2, which is dimensionally wrong; see docs/physics.md#growth-time).
 
 All functions take and return SI units.
 """

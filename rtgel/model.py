@@ -2,7 +2,7 @@
 
 Paper Eq. 2: E = (G V0 / 2) (lambda^2 + 2/lambda - 3 - 2 beta alpha lambda), lambda = h / h0.
 Setting dE/dlambda = 0 gives the cubic lambda^3 - beta alpha lambda^2 - 1 = 0 whose real root is
-Eq. 3. Its second-order expansion is 1 + (beta/3) alpha + (beta^2/9) alpha^2 (PHYSICS.md: the
+Eq. 3. Its second-order expansion is 1 + (beta/3) alpha + (beta^2/9) alpha^2 (docs/physics.md#second-order-expansion: the
 converted text's "beta^2/32" is beta^2/3^2).
 
 Fig. 4 / Eq. 4: every drop of height x = h0/l_c becomes a hair of height y = h/l_c = f(x) =
@@ -12,7 +12,7 @@ height y is the largest root of t^3 - k t - 1 = 0 with k = beta alpha~ y, which 
 here (trigonometric or Cardano form, whichever is free of cancellation).
 
 Everything is dimensionless (lengths in l_c or h0, energies in G V0). Only the product beta alpha
-enters the stretch: hair heights alone cannot separate beta from alpha~ (PHYSICS.md).
+enters the stretch: hair heights alone cannot separate beta from alpha~ (docs/physics.md#identifiability).
 """
 
 from __future__ import annotations

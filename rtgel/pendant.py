@@ -253,7 +253,7 @@ def integrate_from_foot(r_foot: float, C: float, s_end: float, n_points: int = 2
     return sol.t, sol.y[0], sol.y[1], sol.y[2]
 
 
-#: Definition of beta written into the dataset (PHYSICS.md asks that it be stated).
+#: Definition of beta written into the dataset (docs/physics.md#beta: which definition is used must be stated).
 BETA_DEFINITION = "beta = z_c / h0, z_c the centroid height above the film plane of the drop volume below it (film excluded)"
 
 

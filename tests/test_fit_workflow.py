@@ -48,7 +48,7 @@ def test_fit_stage_from_scratch(tmp_path):
     [("", "empty file"), ("h_over_lc\n1.0\n-1\n", "row 2")],  # each kind is tested in test_measurements
 )
 def test_bad_measurement_stops_before_any_job(tmp_path, text, message):
-    """Reference: DESIGN.md's error contract: bad input data stops before any job runs, naming file and row."""
+    """Reference: the error contract of docs/design.md#errors: bad input data stops before any job runs, naming file and row."""
     cfg = fit_config()
     (tmp_path / "data").mkdir(parents=True)
     (tmp_path / "data/bad.csv").write_text(text)

@@ -1,4 +1,4 @@
-"""Liquid Rayleigh-Taylor instability of the coating (paper, main text; PHYSICS.md)."""
+"""Liquid Rayleigh-Taylor instability of the coating (paper, main text; docs/physics.md#growth-time)."""
 
 import numpy as np
 import pytest
@@ -29,7 +29,7 @@ def test_fastest_mode_against_numerical_maximisation(omega1_rpm):
 
 
 def test_growth_time_equals_its_second_form():
-    """PHYSICS.md: tau = 12 eta l_c^4 / (gamma delta0^3) = 12 eta gamma / (delta0^3 (rho g)^2)."""
+    """docs/physics.md#growth-time: tau = 12 eta l_c^4 / (gamma delta0^3) = 12 eta gamma / (delta0^3 (rho g)^2)."""
     R, omega1, eta, delta0 = 0.0381, 600.0, 2.0, 5e-4
     g = params.centrifugal_acceleration(R, omega1)
     lc = params.capillary_length(VPS8["gamma_N_per_m"], VPS8["rho_kg_per_m3"], R, omega1)

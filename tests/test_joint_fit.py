@@ -116,7 +116,7 @@ def test_joint_interval_contains_the_fixed_one_at_the_joint_mu_sigma():
 @pytest.mark.parametrize("beta", [0.29, 0.2891, 0.25])
 def test_shipped_synthetic_sets_are_covered_by_the_joint_intervals(beta):
     """Reference: config.yaml's synthetic section (the values the sets were drawn with, beta = 0.29). Only
-    beta alpha~ is identified (PHYSICS.md), so with the beta used by the fit the generating value on that scale
+    beta alpha~ is identified (docs/physics.md#identifiability), so with the beta used by the fit the generating value on that scale
     is 0.29 alpha~_true / beta; the joint interval must contain it for each pattern, and the joint mu, sigma
     are within 3 se of the generating ones."""
     syn = load_config()["synthetic"]

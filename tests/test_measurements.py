@@ -45,7 +45,7 @@ def test_write_then_read_round_trips(tmp_path):
     ],
 )
 def test_bad_files_name_file_and_row(tmp_path, text, kwargs, match, row):
-    """Reference: the error contract of DESIGN.md (file and row named) for each kind of bad file."""
+    """Reference: the error contract of docs/design.md#errors (file and row named) for each kind of bad file."""
     p = _write(tmp_path, text, "bad.csv")
     with pytest.raises(MeasurementError, match=match) as exc:
         read_heights(p, **kwargs)

@@ -42,7 +42,7 @@ def test_energy_minimum_by_brute_force():
 
 
 def test_second_order_expansion_against_series_of_the_cubic():
-    """Reference: the series lambda = 1 + b/3 + b^2/9 + O(b^3) of lambda^3 - b lambda^2 - 1 = 0 (PHYSICS.md: beta^2/9,
+    """Reference: the series lambda = 1 + b/3 + b^2/9 + O(b^3) of lambda^3 - b lambda^2 - 1 = 0 (docs/physics.md#second-order-expansion: beta^2/9,
     not the converted text's beta^2/32): the error of the expansion scales as b^3."""
     b = np.array([1e-2, 2e-2, 4e-2])
     err = model.stretch(b, 1.0) - model.stretch_expansion(b, 1.0)
@@ -63,7 +63,7 @@ def test_derivative_of_the_stretch():
 
 @pytest.mark.parametrize("alpha_tilde", [0.0, 1.93, 6.36, 9.21, 40.0])
 def test_inverse_map_round_trips_and_matches_numerical_roots(alpha_tilde):
-    """Reference: f(f^-1(y)) = y, and numpy.roots of x^3 + beta alpha~ y^2 x^2 - y^3 (PHYSICS.md) for the inverse."""
+    """Reference: f(f^-1(y)) = y, and numpy.roots of x^3 + beta alpha~ y^2 x^2 - y^3 (docs/physics.md#transform) for the inverse."""
     x = np.geomspace(1e-3, 3.0, 300)
     y = model.hair_height(x, alpha_tilde)
     np.testing.assert_allclose(model.drop_height(y, alpha_tilde), x, rtol=1e-12)

@@ -88,7 +88,7 @@ def test_alpha_tilde_interval_coverage():
 
 
 def test_identifiability_only_beta_alpha_tilde():
-    """Reference: Eq. 3 depends on beta and alpha~ only through their product (PHYSICS.md): fits with two betas
+    """Reference: Eq. 3 depends on beta and alpha~ only through their product (docs/physics.md#identifiability): fits with two betas
     give the same beta alpha~ and likelihood."""
     y = stats.HairDistribution(6.36, beta=0.29).rvs(400, random_state=5)
     f1 = stats.fit_alpha_tilde(y, beta=0.29, ks=False)
@@ -123,7 +123,7 @@ def test_shipped_synthetic_sets_are_recovered():
 
 
 def test_uncut_fit_is_biased_low():
-    """Reference: PHYSICS.md's claim that fitting the uncut density biases alpha~ low by several percent (mean
+    """Reference: docs/physics.md#uncut-bias, the claim that fitting the uncut density biases alpha~ low by several percent (mean
     over draws of n = 380 at alpha~ = 6.36), while the cut, bias-corrected fit is within 1%."""
     d = stats.HairDistribution(6.36)
     rng = np.random.default_rng(3)
