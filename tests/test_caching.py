@@ -23,7 +23,7 @@ from rtgel.archive import ResultSet, is_dataset_path, verify_archive
 from rtgel.compare import Tolerances, compare_result_sets
 from rtgel.datasets import read_dataset
 
-pytestmark = pytest.mark.workflow
+pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
 #: What a full run builds: every figure and dataset, and the archive.
 TARGETS = ("all", "archive")

@@ -17,12 +17,14 @@ def test_shipped_config_is_valid(tmp_path):
     assert "shapes" in proc.stdout
 
 
+@pytest.mark.slow
 def test_unknown_key_is_named(tmp_path):
     cfg = tiny_config()
     cfg["shapes"]["h0_over_l_c"] = [1.0]
     assert "'h0_over_l_c' was unexpected" in _dry_run_error(tmp_path, cfg)
 
 
+@pytest.mark.slow
 def test_negative_radius_is_named(tmp_path):
     cfg = tiny_config()
     name = next(iter(cfg["experiments"]))
@@ -31,6 +33,7 @@ def test_negative_radius_is_named(tmp_path):
     assert "R_m" in out and "-0.0636" in out
 
 
+@pytest.mark.slow
 def test_wrong_type_is_named(tmp_path):
     cfg = tiny_config()
     cfg["shapes"]["n_profile_points"] = "many"
@@ -38,6 +41,7 @@ def test_wrong_type_is_named(tmp_path):
     assert "n_profile_points" in out and "'many' is not of type 'integer'" in out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("section", ["shapes", "melts", "plotting"])
 def test_missing_section_is_named(tmp_path, section):
     cfg = tiny_config()
@@ -45,6 +49,7 @@ def test_missing_section_is_named(tmp_path, section):
     assert f"'{section}' is a required property" in _dry_run_error(tmp_path, cfg)
 
 
+@pytest.mark.slow
 def test_unknown_melt_is_named(tmp_path):
     cfg = tiny_config()
     name = next(iter(cfg["experiments"]))

@@ -176,6 +176,7 @@ def test_dataset_metadata_and_fields():
     assert float(ds.surface_z.sel(alpha_saved=2.0)[0]) == pytest.approx(float(ds.tip_height.sel(alpha=2.0)) + float(ds.edge_displacement.sel(alpha=2.0)), abs=1e-8)
 
 
+@pytest.mark.slow
 def test_mesh_convergence_light():
     """A light version of benchmarks/fem_convergence.py: lambda at alpha = 3 on three nested mesh
     levels of a coarse mesh agrees to better than 0.02% (the issue asks 0.2% for the default mesh;

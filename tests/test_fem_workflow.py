@@ -9,7 +9,7 @@ from rtgel.config import settings_from_config, shape_keys
 from rtgel import pendant
 from rtgel.datasets import read_dataset
 
-pytestmark = pytest.mark.workflow
+pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
 
 def test_fem_stage(tmp_path, tiny):

@@ -19,7 +19,7 @@ from conftest import run_snakemake, tiny_config
 from rtgel import params, pendant
 from rtgel.datasets import read_dataset
 
-pytestmark = pytest.mark.workflow
+pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
 #: Figure name -> its width in journal columns (style.figure's width_columns).
 WIDTH_COLUMNS = {

@@ -6,7 +6,7 @@ import pytest
 from conftest import run_snakemake, tiny_config
 from rtgel.datasets import read_dataset
 
-pytestmark = pytest.mark.workflow
+pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
 
 def fit_config():

@@ -63,6 +63,7 @@ def test_profile_equals_brute_force_maximum_of_the_joint_likelihood():
     assert J.profile(0.99 * a_min) == -np.inf and np.isfinite(J.profile(1.01 * a_min))
 
 
+@pytest.mark.slow
 def test_joint_interval_coverage_and_mu_sigma_recovery():
     """Reference: the binomial law of coverage. 3 alpha~ (the paper's) x 100 draws of an initial sample n = 754 and
     a hair sample n = 380 from the truncated log-normal (mu = 0.034, sigma = 0.36): the nominal 95% profile

@@ -67,6 +67,7 @@ def test_initial_fit_recovers_mu_sigma():
         stats.fit_initial([1.0, 2.5])
 
 
+@pytest.mark.slow
 def test_alpha_tilde_interval_coverage():
     """Reference: the binomial law of coverage. 3 alpha~ (the paper's) x 150 draws of n = 380 (two seeds
     streams): the nominal 95% profile-likelihood interval must cover the truth in 95% of draws; with 450 draws
@@ -122,6 +123,7 @@ def test_shipped_synthetic_sets_are_recovered():
         assert lo <= pat["G_Pa"] <= hi
 
 
+@pytest.mark.slow
 def test_uncut_fit_is_biased_low():
     """Reference: docs/physics.md#uncut-bias, the claim that fitting the uncut density biases alpha~ low by several percent (mean
     over draws of n = 380 at alpha~ = 6.36), while the cut, bias-corrected fit is within 1%."""

@@ -7,7 +7,7 @@ from conftest import run_snakemake
 from rtgel import pendant
 from rtgel.datasets import read_dataset
 
-pytestmark = pytest.mark.workflow
+pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
 
 def test_figures_from_scratch_then_nothing_to_do(tmp_path, tiny):
