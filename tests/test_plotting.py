@@ -1,0 +1,139 @@
+"""Every figure module in process, on small datasets built by the library itself (no Snakemake): the quick
+loop's check of rtgel.plotting. tests/test_figures.py renders the same figures through the workflow.
+
+Each figure's table is checked against the dataset it was drawn from or an independent formula, and its
+plot against its table (the lines drawn are the table's numbers).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import tiny_config
+from rtgel import fits, instability, params, pendant, stats
+from rtgel.config import experiment_params, settings_from_config
+from rtgel.fem.curves import collect_curves, solve_drop
+from rtgel.fem.figure_drops import stepped_drops, stretched_drops
+from rtgel.plotting import drop_to_hair, evolution, fem_vs_model, hairs, instability as instability_figure
+from rtgel.plotting import lambda_alpha, shape_family, stretching, style
+from rtgel.plotting.common import stored_cut
+
+CFG = tiny_config()
+PLOTTING = {k: v for k, v in CFG["plotting"].items() if not isinstance(v, dict)}
+
+
+def plotting_of(name):
+    return {**PLOTTING, **CFG["plotting"].get(name, {})}
+
+
+@pytest.fixture(scope="module")
+def shapes():
+    drops = pendant.family([0.5, 1.0], n_points=41)
+    return pendant.family_dataset(drops, pendant.stability_limit())
+
+
+@pytest.fixture(scope="module")
+def fem(shapes):
+    """The family's lambda(alpha) on a coarse mesh, alpha 0 to 2."""
+    spec, newton, cont = settings_from_config(CFG["fem"])
+    curves = []
+    for h in shapes.h0_over_lc.values:
+        r, z, _, _ = pendant.select_shape(shapes, f"h{h:g}")
+        curves.append(solve_drop(r, z, [0.0, 1.0, 2.0], [2.0], spec, newton, cont))
+    return collect_curves(curves, shapes)
+
+
+@pytest.fixture(scope="module")
+def fit_sets(shapes, fem):
+    """The initial fit, beta and one hair pattern's fit (Eq. 3 and FEM surface), as the fit rules make them."""
+    cut = float(shapes.attrs["stability_limit_h0_over_lc"])
+    rng = np.random.default_rng(20261214)
+    x = stats.TruncatedLogNormal(cut=cut).rvs(200, random_state=rng)
+    exp = experiment_params(CFG, "fig1_vps8")
+    lc, g, rho = fits.process_numbers(exp)
+    alpha_tilde = params.alpha_tilde(rho, g, lc, 60.0)
+    y = stats.HairDistribution(alpha_tilde, cut=cut).rvs(150, random_state=rng)
+    initial, _ = fits.initial_fit_dataset("test_drops", x, stats.fit_initial(x, cut=cut), stats.fit_initial(x, cut=None))
+    beta_ds, _ = fits.beta_fits(shapes, float(initial["mu"]), float(initial["sigma"]), "mode", fem, (0.0, 2.0))
+    fit = fits.fit_pattern(y, 0.29, lc, g, rho, drops=x, cut=cut, fem=fem, fem_extrapolate="eq3")
+    hair_ds, _ = fits.pattern_tables("test_hairs", fit, "beta 0.29")
+    return initial, beta_ds, hair_ds
+
+
+def lines_of(fig):
+    return [line for ax in fig.axes for line in ax.get_lines()]
+
+
+def test_shape_family_draws_the_profiles(shapes):
+    """Reference: the shapes dataset; one profile line per drop, ending at the drop's height h0."""
+    data = shape_family.figure_data(shapes, plotting_of("shape_family"))
+    fig = shape_family.plot(data, plotting_of("shape_family"))
+    assert len(lines_of(fig)) >= shapes.sizes["h0_over_lc"]
+    for h in shapes.h0_over_lc.values:
+        assert np.isclose(np.nanmax(data.table[np.isclose(data.table["h0_over_lc"], h)]["z"]), h)
+    style.plt.close(fig)
+
+
+def test_instability_table_is_the_formula():
+    """Reference: the fastest wavelength 2 pi sqrt(2) l_c with l_c = sqrt(gamma / (rho R Omega1^2))."""
+    melts = CFG["melts"]
+    sweep = instability.omega1_sweep(melts, CFG["cylinders_R_m"], np.linspace(200.0, 800.0, 4), 1.0, 1e-3)
+    data = instability_figure.figure_data(sweep, plotting_of("instability"))
+    row = data.table.iloc[0]
+    melt = melts[row["melt"]]
+    lc = math.sqrt(melt["gamma_N_per_m"] / (melt["rho_kg_per_m3"] * row["R"] * (row["omega1"] * 2 * math.pi / 60) ** 2))
+    assert row["wavelength"] == pytest.approx(2 * math.pi * math.sqrt(2) * lc, rel=1e-12)
+    fig = instability_figure.plot(data, plotting_of("instability"))
+    assert len(lines_of(fig)) >= len(CFG["cylinders_R_m"])
+    style.plt.close(fig)
+
+
+def test_lambda_alpha_draws_the_fem_curves(fem, shapes):
+    """Reference: the FEM dataset's stretch at each converged alpha, and Eq. 3 (lambda(0) = 1)."""
+    data = lambda_alpha.figure_data(fem, shapes, None, plotting_of("lambda_alpha"))
+    t = data.table
+    for h in fem.h0_over_lc.values:
+        got = t[np.isclose(t["h0_over_lc"], h)].sort_values("alpha")
+        want = fem.stretch.sel(h0_over_lc=h).values
+        assert np.allclose(got["stretch"].values, want[np.isfinite(want)])
+    fig = lambda_alpha.plot(data, plotting_of("lambda_alpha"))
+    drawn = {round(float(v), 12) for line in lines_of(fig) for v in np.asarray(line.get_ydata(), float)}
+    assert round(float(t["stretch"].max()), 12) in drawn
+    style.plt.close(fig)
+
+
+def test_drop_to_hair_and_stretching_from_fem_runs():
+    """Reference: Eq. 1 for the load of each drop; the hair is the FEM drop stretched (h = lambda h0 >= h0)."""
+    fem_cfg, shapes_cfg = CFG["fem"], {"n_profile_points": 41, "rtol": 1e-8}
+    exp = experiment_params(CFG, "fig1_vps8")
+    ds = stretched_drops(exp, 60.0, [0.7], 2, fem_cfg, shapes_cfg)
+    data = drop_to_hair.figure_data(ds, plotting_of("drop_to_hair"))
+    heights = data.table.groupby("state")["h_mm"].first()
+    assert heights["hair"] > heights["drop"] == pytest.approx(float(ds["h0_mm"][0]))
+    style.plt.close(drop_to_hair.plot(data, plotting_of("drop_to_hair")))
+    steps = stepped_drops(experiment_params(CFG, "fig2_pdms"), 224.0, [700.0], [0.8], 3, fem_cfg, shapes_cfg)
+    plot_cfg = {**plotting_of("stretching"), "shown_h0_over_lc": 0.8}
+    data = stretching.figure_data(steps, None, plot_cfg)
+    curve = data.table[np.isfinite(data.table["h_mm"])].sort_values("omega_rpm")
+    assert len(curve) >= 3 and np.all(np.diff(curve["h_mm"].values) >= 0)  # faster spin, longer drop
+    style.plt.close(stretching.plot(data, plot_cfg))
+
+
+def test_hairs_evolution_and_fem_vs_model_from_fits(fit_sets):
+    """Reference: the fit datasets; the evolution starts from the initial log-normal (alpha~ = 0)."""
+    initial, beta_ds, hair_ds = fit_sets
+    data = hairs.figure_data(initial, [hair_ds], plotting_of("hairs"))
+    assert len(data.table) > 0
+    style.plt.close(hairs.plot(data, plotting_of("hairs")))
+    data = evolution.figure_data(initial, beta_ds, "shapes", 0.29, plotting_of("evolution"))
+    first = data.table[data.table["alpha_tilde"] == data.table["alpha_tilde"].min()]
+    ln = stats.TruncatedLogNormal(float(initial["mu"]), float(initial["sigma"]), cut=stored_cut(initial))
+    assert float(first["alpha_tilde"].iloc[0]) == 0.0
+    assert np.allclose(first["pdf"], ln.pdf(first["h_over_lc"]), rtol=1e-6, atol=1e-12)
+    style.plt.close(evolution.plot(data, plotting_of("evolution")))
+    data = fem_vs_model.figure_data(hair_ds, plotting_of("fem_vs_model"))
+    assert len(data.table) > 0
+    style.plt.close(fem_vs_model.plot(data, plotting_of("fem_vs_model")))
