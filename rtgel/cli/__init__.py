@@ -12,9 +12,9 @@ import sys
 
 import rtgel
 
-from . import archive, fit
+from . import archive, fem, fit
 
-COMMAND_MODULES = (archive, fit)
+COMMAND_MODULES = (archive, fit, fem)
 
 
 def build_parser() -> argparse.ArgumentParser:
