@@ -27,6 +27,12 @@ def test_formula_minimum_is_the_published_one():
     assert best.x == pytest.approx(2.1195, abs=1e-4)
 
 
+def test_formula_for_short_waves_tends_to_2kH():
+    """Reference: the closed form's limit 2kH for kH >> 1, where cosh and sinh overflow doubles."""
+    assert flat_layer.alpha_star(1000.0) == pytest.approx(2000.0, rel=1e-12)
+    assert flat_layer.alpha_star(20.0) == pytest.approx(40.0, rel=1e-12)
+
+
 def test_cell_formula_is_the_minimum_over_the_cell_modes():
     """Reference: alpha* at k_n H = X j_{1,n} / j_{1,1} by hand; for X = 1 the harmonic n = 2 goes first."""
     j = jn_zeros(1, 3)
@@ -77,6 +83,13 @@ def test_cli_rejects_bad_options(argv, option, capsys):
     """Reference: the CLI's contract, exit 2 with a message naming the option, before any FEM."""
     assert main(["fem-threshold", *argv]) == 2
     assert option in capsys.readouterr().err
+
+
+def test_a_mesh_too_fine_for_the_dense_count_is_refused(monkeypatch):
+    """Reference: the library's contract, ValueError naming maxh above MAX_DENSE_DOFS, before any count."""
+    monkeypatch.setattr(flat_layer, "MAX_DENSE_DOFS", 100)
+    with pytest.raises(ValueError, match="maxh"):
+        flat_layer.fem_threshold(2.12, maxh=0.4)
 
 
 def test_unexplained_counts_flags_a_spurious_count():

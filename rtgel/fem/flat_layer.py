@@ -36,6 +36,8 @@ MIN_MODES = 12
 KH_COVERED = 3.0
 #: the bracket's upper end doubles from alpha = 1 up to this load before giving up
 ALPHA_SEARCH_MAX = 1e3
+#: the most dofs the dense inertia count is asked to handle (its copies of K take ~4 n^2 doubles)
+MAX_DENSE_DOFS = 8000
 
 
 # -- the formula (Mora et al. 2014) ------------------------------------------------------------------
@@ -43,7 +45,9 @@ ALPHA_SEARCH_MAX = 1e3
 def alpha_star(kH):
     """rho g H / G at which the mode of wavenumber k of a layer of thickness H goes unstable (PRL 2014)."""
     x = np.asarray(kH, float)
-    return 2 * x * (1 + 2 * x**2 + np.cosh(2 * x)) / (np.sinh(2 * x) - 2 * x)
+    # the formula with numerator and denominator times 2 exp(-2kH): cosh and sinh overflow past kH ~ 355
+    t = np.exp(-2 * x)
+    return 2 * x * (2 * t * (1 + 2 * x**2) + 1 + t**2) / (-np.expm1(-4 * x) - 4 * x * t)
 
 
 def cell_radius(X: float, H: float = 1.0) -> float:
@@ -212,8 +216,12 @@ def fem_threshold(X: float, H: float = 1.0, maxh: float | None = None, order: in
     says stable (0) or not (> 0). The bracket's upper end doubles from alpha = 1 (alpha = 0 must
     count 0) until unstable; bisection stops once its width is below rtol times its upper end. The
     mode is the n of the J0(k_n r) carrying most of the critical vector's surface u_z at that end.
+    ValueError if the mesh has more than MAX_DENSE_DOFS dofs.
     """
     problem, mesh = flat_layer_problem(X, H, maxh, order)
+    if mesh["dofs"] > MAX_DENSE_DOFS:
+        raise ValueError(f"{mesh['dofs']} dofs (maxh = {mesh['maxh']:.3g} H) exceed the dense inertia count's "
+                         f"{MAX_DENSE_DOFS}: pass a larger maxh")
     counts, states = [], []
 
     def excess(alpha):
