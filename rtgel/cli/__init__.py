@@ -1,7 +1,7 @@
 """Command line of rtgel: `python -m rtgel <command> ...`, one argparse subcommand per module.
 
 Every command-line parser of the package lives here: `fit-hairs` (rtgel.cli.fit), `verify` and
-`compare` (rtgel.cli.archive). Each module defines ``register(subparsers)``, which adds its parsers
+`compare` (rtgel.cli.archive), `fem-threshold` (rtgel.cli.fem). Each module defines ``register(subparsers)``, which adds its parsers
 and sets ``func`` (called with the parsed arguments, returning the exit code).
 """
 

@@ -8,5 +8,7 @@ Modules, lowest first (NGSolve is imported only where it is used, so importing t
 * neohooke — the incompressible neo-Hookean problem: spaces, the energy, the load, observables;
 * continuation — load / displacement continuation through the requested alphas;
 * curves — one drop's lambda(alpha) as a dataset, and the family's dataset;
-* figure_drops — FEM runs of the given drops that Figs. 1A and 2B-C show.
+* figure_drops — FEM runs of the given drops that Figs. 1A and 2B-C show;
+* flat_layer — the published check: the elastic Rayleigh-Taylor threshold of a flat bonded layer
+  (Mora et al. 2014) found from the same problem's tangent inertia.
 """
