@@ -6,6 +6,9 @@ growth on easy steps, landing exactly on every requested alpha; where the curve 
 passes a load maximum it switches to controlling a displacement (the tip's, or the load's
 work-conjugate one) with the bordered solve of rtgel.fem.newton, and back to load control on a
 gently rising branch.
+
+It is one module, a little over 400 lines, because its parts are one idea: the settings, the curve
+it records and the stepping class that fills it, each only meaningful with the others.
 """
 
 from __future__ import annotations
