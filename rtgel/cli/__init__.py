@@ -12,9 +12,9 @@ import sys
 
 import rtgel
 
-from . import archive, fit
+from . import archive, calibration, fit
 
-COMMAND_MODULES = (archive, fit)
+COMMAND_MODULES = (archive, calibration, fit)
 
 
 def build_parser() -> argparse.ArgumentParser:

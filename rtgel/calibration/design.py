@@ -1,0 +1,85 @@
+"""Process design from G: the hair pattern a process gives (Eq. 4), and the Omega2 that gives a target.
+
+Forward (``predict``): l_c and g_eff of the process (Eq. 1), the pattern wavelength 2 pi sqrt(2) l_c, alpha~
+and the hair heights of the truncated log-normal drops (Fig. 4) through Eq. 3 and through the FEM surface
+(Fig. 3), which is refused with the reason where alpha~ takes the largest drop beyond the FEM's stable reach.
+Inverse (``omega2_for_target``): the Omega2 of a target alpha~ or median hair height.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import optimize
+
+from .. import instability, model, params, stats
+from .surface import Eq3Surface
+
+
+def hair_summary(alpha_tilde, surface, lc_m, mu=stats.PAPER_MU, sigma=stats.PAPER_SIGMA, cut=stats.DEFAULT_CUT):
+    """Hair heights (mm) of Eq. 4 through a surface: mode, median, 5% and 95% quantiles, the largest (drop at the cut).
+
+    None where alpha~ takes the largest drop beyond the surface's reach.
+    """
+    if alpha_tilde > surface.max_alpha_tilde(cut):
+        return None
+    dist = stats.HairDistribution(alpha_tilde, mu=mu, sigma=sigma, cut=cut, transform=surface)
+    q = dist.ppf(np.array([0.05, 0.5, 0.95]))
+    # the mode of P(y) = p(x) / f'(x), searched in x (f is increasing): log p(x) - log f'(x)
+    xs = np.linspace(max(surface.h0_range[0], 0.05), cut, 400)
+    dx = 1e-5
+    fp = (surface.forward(xs + dx, alpha_tilde) - surface.forward(xs - dx, alpha_tilde)) / (2 * dx)
+    x_mode = xs[int(np.argmax(dist.initial.logpdf(xs) - np.log(fp)))]
+    mm = lc_m * 1e3
+    return {"mode_h_mm": float(surface.forward(np.array([x_mode]), alpha_tilde)[0] * mm), "median_h_mm": float(q[1] * mm),
+            "q05_h_mm": float(q[0] * mm), "q95_h_mm": float(q[2] * mm), "max_h_mm": float(dist.support()[1] * mm)}
+
+
+def predict(G_Pa, experiment: params.Experiment, fem=None, beta=model.PAPER_BETA, mu=stats.PAPER_MU,
+            sigma=stats.PAPER_SIGMA, cut=stats.DEFAULT_CUT) -> dict:
+    """Forward design: l_c, the pattern wavelength, g_eff, alpha~ and the hair heights (Eq. 3; the FEM surface
+    where it reaches). The top-level heights are the FEM's where it reaches, else Eq. 3's (heights_model)."""
+    lc, a_t = experiment.lc_m, experiment.alpha_tilde(G_Pa)
+    eq3 = Eq3Surface.constant(beta, cut)
+    out = {"G_Pa": float(G_Pa), "omega1_rpm": experiment.omega1_rpm, "omega2_rpm": experiment.omega2_rpm, "R_m": experiment.R_m,
+           "lc_mm": lc * 1e3, "wavelength_mm": float(instability.fastest_wavelength(lc)) * 1e3,
+           "g_eff_m_per_s2": experiment.g_eff_m_per_s2, "alpha_tilde": a_t, "beta": beta, "mu": mu, "sigma": sigma,
+           "cut_h0_over_lc": cut, "eq3": hair_summary(a_t, eq3, lc, mu, sigma, cut)}
+    out.update(out["eq3"], heights_model="eq3")
+    if fem is not None:
+        out["fem_max_alpha_tilde"] = fem.max_alpha_tilde(cut)
+        out["fem"] = hair_summary(a_t, fem, lc, mu, sigma, cut)
+        if out["fem"] is None:
+            out["fem_note"] = fem.beyond_reach(a_t, cut) + "; Eq. 3 only"
+        else:
+            out.update(out["fem"], heights_model="fem")
+    return out
+
+
+def _alpha_tilde_for_median(surface, lc_m, median_h_mm, reach, mu, sigma, cut):
+    """The alpha~ whose median hair (the median drop's, f increasing) is median_h_mm; ValueError beyond the reach."""
+    x_med = float(stats.TruncatedLogNormal(mu, sigma, cut).ppf(0.5))
+    y = median_h_mm * 1e-3 / lc_m
+    if y <= x_med:
+        raise ValueError(f"a median hair of {median_h_mm:g} mm is not above the median drop ({x_med * lc_m * 1e3:.4g} mm): no speed-up gives it")
+    top = reach if np.isfinite(reach) else 1e3
+    y_top = float(surface.forward(np.array([x_med]), top)[0])
+    if not y <= y_top:
+        raise ValueError(f"a median hair of {median_h_mm:g} mm needs more than the {surface.name} model's reach alpha~ <= {top:.4g} "
+                         f"(median {y_top * lc_m * 1e3:.4g} mm there): the FEM's continuation stops beyond it")
+    return optimize.brentq(lambda at: float(surface.forward(np.array([x_med]), at)[0]) - y, 0.0, top, xtol=1e-12)
+
+
+def omega2_for_target(G_Pa, experiment: params.Experiment, surface, alpha_tilde=None, median_h_mm=None,
+                      mu=stats.PAPER_MU, sigma=stats.PAPER_SIGMA, cut=stats.DEFAULT_CUT):
+    """Inverse design: (Omega2 in rpm, alpha~) giving a target alpha~ or median hair height (mm) at G; a
+    ValueError with the reason where the target is beyond the surface's reach."""
+    reach = surface.max_alpha_tilde(cut)
+    if median_h_mm is not None:
+        alpha_tilde = _alpha_tilde_for_median(surface, experiment.lc_m, median_h_mm, reach, mu, sigma, cut)
+    if alpha_tilde is None or not alpha_tilde > 0:
+        raise ValueError(f"the target alpha~ must be positive, got {alpha_tilde}")
+    if alpha_tilde > reach:
+        raise ValueError(surface.beyond_reach(alpha_tilde, cut))
+    e = experiment
+    omega2 = params.omega2_for_alpha_tilde(e.gamma_N_per_m, e.rho_kg_per_m3, e.R_m, e.omega1_rpm, G_Pa, alpha_tilde)
+    return float(omega2), float(alpha_tilde)
