@@ -8,11 +8,16 @@ functions with the resolved config; everything here is plain Python, tested with
 
 from __future__ import annotations
 
+from .calibration.drops import DEFAULT_REL_ERR, read_drops
 from .measurements import read_heights
 from .params import Experiment, omega2_for_alpha_tilde
 
 #: Prefix of the data sets the workflow generates (results/synthetic/synthetic_*.csv).
 SYNTHETIC_PREFIX = "synthetic_"
+#: Prefix of the drop fits' datasets (results/fits/G_drops_<name>.nc), so no other set may start with it.
+STRETCHED_PREFIX = "drops_"
+#: Measurement kinds whose file is read by rtgel.calibration.read_drops (h0 and h per drop and speed step).
+STRETCHED_KIND = "stretched_drops"
 #: Relative mismatch allowed between a configured omega2_rpm and the one a pattern's alpha~ and G give.
 OMEGA2_RTOL = 1e-3
 
@@ -55,7 +60,7 @@ def experiment_params(cfg, name) -> dict:
 
 
 def user_measurements(cfg, kind=None) -> dict:
-    """Declared measurement files of one kind ('hairs' or 'drops'; None: all), by name."""
+    """Declared measurement files of one kind ('hairs', 'drops' or 'stretched_drops'; None: all), by name."""
     return {m["name"]: m for m in cfg["measurements"] if kind is None or m["kind"] == kind}
 
 
@@ -67,6 +72,18 @@ def drop_sets(cfg) -> list[str]:
 def hair_sets(cfg) -> list[str]:
     """Every hair set: the synthetic stretched patterns (Fig. 4B-D), then the declared hair files."""
     return [f"{SYNTHETIC_PREFIX}{p}" for p in cfg["synthetic"]["patterns"]] + list(user_measurements(cfg, "hairs"))
+
+
+def stretched_drop_sets(cfg) -> list[str]:
+    """The declared stretched-drop files (Fig. 2C: drops before and after each speed step), fitted for G."""
+    return list(user_measurements(cfg, STRETCHED_KIND))
+
+
+def stretched_drops_params(cfg, name) -> dict:
+    """What rule fit_G_drops needs of a stretched-drop set: its experiment's process parameters and the
+    relative error of heights without error columns."""
+    m = user_measurements(cfg, STRETCHED_KIND)[name]
+    return {"experiment": experiment_params(cfg, m["experiment"]), "rel_err": float(m.get("rel_err", DEFAULT_REL_ERR))}
 
 
 def height_spec(cfg, dataset) -> dict:
@@ -172,11 +189,29 @@ def _check_measurements(cfg):
         if m["experiment"] not in cfg["experiments"]:
             raise ValueError(f"{where}: unknown experiment {m['experiment']!r}")
         exp = experiment_params(cfg, m["experiment"])
+        if m["kind"] == STRETCHED_KIND:
+            _check_stretched(cfg, m, where, exp)
+            continue
+        if "rel_err" in m:
+            raise ValueError(f"{where}: rel_err is for kind {STRETCHED_KIND} only")
         if m["kind"] == "hairs" and exp.get("omega2_rpm") is None:
             raise ValueError(f"{where}: experiment {m['experiment']!r} has no omega2_rpm, needed for G")
         if initial_set(cfg, m["name"]) not in known:
             raise ValueError(f"{where}: initial {initial_set(cfg, m['name'])!r} is not a drop set ({sorted(known)})")
         read_heights(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, **height_spec(cfg, m["name"]))
+
+
+def _check_stretched(cfg, m, where, exp):
+    """A stretched-drop file: fixed columns (no column, unit, initial), read once, and a speed for every row."""
+    extra = sorted({"column", "unit", "initial"} & set(m))
+    if extra:
+        raise ValueError(f"{where}: {extra} do not apply to kind {STRETCHED_KIND} (its columns are fixed: data/README.md)")
+    drops = read_drops(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, rel_err=float(m.get("rel_err", DEFAULT_REL_ERR)))
+    if drops.omega2_rpm is None and exp.get("omega2_rpm") is None:
+        raise ValueError(f"{where}: {m['path']} has no omega2_rpm column and experiment {m['experiment']!r} no omega2_rpm")
+    if drops.omega2_rpm is not None and (drops.omega2_rpm <= exp["omega1_rpm"]).any():
+        row = int((drops.omega2_rpm <= exp["omega1_rpm"]).argmax()) + 1
+        raise ValueError(f"{m['path']}, row {row}: omega2_rpm must exceed the experiment's omega1_rpm ({exp['omega1_rpm']})")
 
 
 def _check_fit(cfg):

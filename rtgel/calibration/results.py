@@ -58,7 +58,7 @@ def drop_fit_dataset(name, drops: Drops, fit: DropFit, lc_m, rho_kg_per_m3, g_ef
     v = _per_row(drops, fit, lc_m, rho_kg_per_m3, g_eff)
     one = {"units": "1"}
     data = {
-        "drop": ("row", drops.drop.astype(str), {"long_name": "drop id"}),
+        "drop": ("row", drops.drop.astype(str), {"units": "1", "long_name": "drop id"}),
         "h0_over_lc": ("row", drops.h0, {**one, "long_name": "initial drop height h0/l_c (measured)"}),
         "h_over_lc": ("row", drops.h, {**one, "long_name": "steady stretched height h/l_c (measured)"}),
         "h0_err_over_lc": ("row", drops.h0_err, {**one, "long_name": "sd of h0/l_c"}),

@@ -5,7 +5,9 @@ Rule figure_lambda_alpha, config key plotting.lambda_alpha. FEM curves lambda(al
 a branch reached after a load maximum drawn as open markers; Eq. 3 with beta from the shape (the
 reference drop h0 = l_c) dashed, its second-order expansion dotted; the shape family as an inset with
 a scale bar of l_c (results/shapes/shapes.nc, drawn by rtgel.plotting.shape_family); measured drops
-as markers with error bars when a measurement file is given (config figures.lambda_alpha.measured).
+as markers with error bars when a measurement file is given (config figures.lambda_alpha.measured), and
+the declared stretched-drop sets at their fitted G (results/fits/G_drops_<name>.nc, rule fit_G_drops:
+alpha = rho g_eff h0 / G, lambda = h/h0), their G and interval in the key.
 """
 
 from __future__ import annotations
@@ -35,11 +37,22 @@ def read_measured(path) -> pd.DataFrame:
     return common.read_measured(path, MEASURED_COLUMNS)
 
 
-def figure_data(fem: xr.Dataset, shapes: xr.Dataset | None, measured: pd.DataFrame | None, plotting: dict) -> FigureData:
+def drop_fit_points(fit: xr.Dataset) -> tuple[str, pd.DataFrame]:
+    """(key label with G and its interval, the used rows' h0_over_lc, alpha, lambda and their sds) of a drop fit."""
+    a = fit.attrs
+    rows = fit[["h0_over_lc", "alpha", "alpha_err", "lambda", "lambda_err", "used"]].to_dataframe()
+    synthetic = " (synthetic)" if str(a.get("synthetic", "")).lower() == "true" else ""
+    label = rf"{a['dataset']}{synthetic}: $G = {a['G_Pa']:.3g}$ Pa [{a['G_low_Pa']:.3g}, {a['G_high_Pa']:.3g}]"
+    return label, rows[rows.used == 1].drop(columns="used").reset_index(drop=True)
+
+
+def figure_data(fem: xr.Dataset, shapes: xr.Dataset | None, measured: pd.DataFrame | None, plotting: dict,
+                drop_fits=()) -> FigureData:
     """lambda and status per drop and alpha, with Eq. 3 at each drop's beta (table). Drawn:
     past_limit_point (row by row with the table), the Eq. 3 curve and its expansion at the reference
     beta (alpha_grid, eq3, expansion, beta, eq3_at_alpha_max), the shape profiles (None without
-    shapes) and the measured points."""
+    shapes), the measured points and the stretched-drop fits (drop_fits: their datasets; drawn as
+    (label, points) pairs)."""
     curves = fem[["stretch", "status", "past_limit_point"]].to_dataframe().reset_index()
     table = curves.drop(columns="past_limit_point")
     beta_of = dict(zip(fem.h0_over_lc.values, fem.beta.values))
@@ -56,6 +69,7 @@ def figure_data(fem: xr.Dataset, shapes: xr.Dataset | None, measured: pd.DataFra
         "eq3_at_alpha_max": float(model.stretch(alpha_max, beta)),
         "shapes": None if shapes is None else profiles(shapes),
         "measured": measured,
+        "drop_fits": [drop_fit_points(f) for f in drop_fits],
     }
     return FigureData(table, drawn)
 
@@ -69,6 +83,14 @@ def _draw_measured(ax, measured: pd.DataFrame, cmap, norm) -> None:
             marker="osD^v"[j % 5], ms=3.5, mfc="none", mew=0.7, color="0.2", elinewidth=0.5, label=str(label),
         )
     ax.scatter(measured["alpha"], measured["lambda"], c=measured["h0_over_lc"], cmap=cmap, norm=norm, s=6, zorder=3)
+
+
+def _draw_drop_fits(ax, drop_fits, cmap, norm) -> None:
+    """Each stretched-drop set at its fitted G: markers with error bars, the set's G in the key."""
+    for j, (label, m) in enumerate(drop_fits):
+        ax.errorbar(m["alpha"], m["lambda"], xerr=m["alpha_err"], yerr=m["lambda_err"], ls="none", marker="Dso^v"[j % 5],
+                    ms=3.0, mfc="none", mew=0.6, color="0.35", elinewidth=0.4, label=label)
+        ax.scatter(m["alpha"], m["lambda"], c=m["h0_over_lc"], cmap=cmap, norm=norm, s=5, zorder=3)
 
 
 def plot(data: FigureData, plotting: dict):
@@ -99,6 +121,7 @@ def plot(data: FigureData, plotting: dict):
     measured = drawn["measured"]
     if measured is not None and len(measured):
         _draw_measured(ax, measured, cmap, norm)
+    _draw_drop_fits(ax, drawn.get("drop_fits", ()), cmap, norm)
     ax.plot([], [], color=cmap(norm(float(h0[len(h0) // 2]))), lw=1.0, label="FEM")
     ax.legend(loc="upper left", frameon=False)
     sm = style.plt.cm.ScalarMappable(norm=norm, cmap=cmap)

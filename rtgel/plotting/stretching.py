@@ -3,7 +3,9 @@
 B: the FEM shape of one drop after each speed step, coloured by the neo-Hookean strain-energy density
 2W/G on the deformed mesh, with the initial (Young-Laplace) profile in red. C: steady height h (mm)
 against the speed Omega (rpm) for each drop (FEM, solid), the steps marked, measured points where a
-measurement file is given (config figures.stretching.measured).
+measurement file is given (config figures.stretching.measured): one row per drop and speed step, as the
+stretched-drop files of rtgel.calibration (drop, omega2_rpm or omega_rpm, h_mm or h_over_lc, optional h0_mm
+or h0_over_lc drawn at Omega1).
 
 Rule figure_stretching, config key plotting.stretching. Reads the dataset of rule
 fem_figure_stretching (results/fem/figures/stretching.nc, rtgel.fem.figure_drops).
@@ -17,15 +19,37 @@ import xarray as xr
 from matplotlib import colors
 from matplotlib.tri import Triangulation
 
-from . import common, style
+from . import style
 from .common import FigureData
 
 MEASURED_COLUMNS = ("drop", "omega_rpm", "h_mm")
+#: Speed columns a multi-step drop file (rtgel.calibration.drops) may use instead of omega_rpm.
+SPEED_ALIASES = ("omega2_rpm",)
 
 
 def read_measured(path) -> pd.DataFrame:
-    """Measured steady heights: CSV with columns drop (a label), omega_rpm, h_mm; '#' starts a comment."""
-    return common.read_measured(path, MEASURED_COLUMNS)
+    """Measured steady heights, one row per drop and speed step: drop (a label), omega_rpm (or omega2_rpm),
+    h_mm (or h_over_lc, converted in figure_data), optional h0_mm or h0_over_lc; '#' starts a comment."""
+    table = pd.read_csv(path, comment="#")
+    for alias in SPEED_ALIASES:
+        if alias in table and "omega_rpm" not in table:
+            table = table.rename(columns={alias: "omega_rpm"})
+    needed = ("drop", "omega_rpm", "h_over_lc") if "h_mm" not in table and "h_over_lc" in table else MEASURED_COLUMNS
+    missing = [c for c in needed if c not in table.columns]
+    if missing:
+        raise ValueError(f"{path}: missing columns {missing} (needs {list(needed)}, or omega2_rpm and h_over_lc)")
+    return table
+
+
+def _measured_mm(measured, lc_mm):
+    """The measured heights in mm (a file in l_c units converted with the run's l_c)."""
+    if measured is None:
+        return None
+    m = measured.copy()
+    for short in ("h", "h0"):
+        if f"{short}_mm" not in m and f"{short}_over_lc" in m:
+            m[f"{short}_mm"] = m[f"{short}_over_lc"] * lc_mm
+    return m
 
 
 def _shown(ds, plotting):
@@ -82,7 +106,7 @@ def figure_data(ds: xr.Dataset, measured: pd.DataFrame | None, plotting: dict) -
         "spacing_mm": 2.2 * float(np.max(d["profile_r"])) * lc_mm,
         "top_mm": float(np.nanmax(d["surface_z"].values)) * lc_mm,
         "h0_over_lc": ds["h0_over_lc"].values,
-        "measured": measured,
+        "measured": _measured_mm(measured, lc_mm),
         "G_Pa": float(a["G_Pa"]),
         "R_m": float(a["R_m"]),
         "omega1_rpm": float(a["omega1_rpm"]),
@@ -138,7 +162,10 @@ def _panel_c(ax_c, table: pd.DataFrame, d: dict, plotting: dict) -> None:
     measured = d["measured"]
     if measured is not None and len(measured):
         for j, (label, m) in enumerate(measured.groupby("drop", sort=False)):
-            ax_c.plot(m.omega_rpm, m.h_mm, "s", ms=3.5, color="k", mfc="none", label="measured" if j == 0 else None)
+            w, h = m.omega_rpm.values, m.h_mm.values
+            if "h0_mm" in m:  # a multi-step file: the drop before the first step, at Omega1
+                w, h = np.concatenate([[d["omega1_rpm"]], w]), np.concatenate([[float(m.h0_mm.iloc[0])], h])
+            ax_c.plot(w, h, "s-", ms=3.5, lw=0.4, color="k", mfc="none", label="measured" if j == 0 else None)
     ax_c.set_xlabel(r"$\Omega$ (rpm)")
     ax_c.set_ylabel(r"steady height $h$ (mm)")
     ax_c.set_ylim(0.0, None)

@@ -11,6 +11,8 @@ from rtgel.config import (
     height_spec,
     initial_set,
     shape_keys,
+    stretched_drop_sets,
+    stretched_drops_params,
     user_measurements,
 )
 
@@ -80,6 +82,20 @@ def truth_param(wildcards):
     return config["synthetic"]["patterns"].get(
         wildcards.dataset[len("synthetic_") :], {}
     )
+
+
+def stretched_drops_input(wildcards):
+    """The declared stretched-drop file of rule fit_G_drops."""
+    return user_measurements(config, "stretched_drops")[wildcards.stretched]["path"]
+
+
+def stretched_drops_param(wildcards):
+    return stretched_drops_params(config, wildcards.stretched)
+
+
+def drop_fit_files(ext):
+    """The G fits of every declared stretched-drop set (results/fits/G_drops_<name>.<ext>)."""
+    return expand(f"{FITS}/G_drops_{{name}}.{ext}", name=stretched_drop_sets(config))
 
 
 def fem_input(wildcards=None):

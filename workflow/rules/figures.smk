@@ -32,6 +32,7 @@ rule figure_lambda_alpha:
         fem=FEM_DATASET,
         shapes=SHAPES,
         measured=figure_measured("lambda_alpha"),
+        drop_fits=drop_fit_files("nc"),
     output:
         **figure_outputs("lambda_alpha"),
     log:

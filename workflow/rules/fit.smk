@@ -1,9 +1,12 @@
 # Maximum-likelihood fits (paper Eq. 4, Fig. 4): synthetic data sets, the initial log-normal, beta
-# from the shapes and the FEM curves, alpha~ and G per stretched pattern, and a summary table.
+# from the shapes and the FEM curves, alpha~ and G per stretched pattern, G from individual stretched
+# drops (Figs. 2C, 3), and a summary table.
 
 
+# A data set is never named drops_*: G_drops_<name> is the drop fit's (rule fit_G_drops).
 wildcard_constraints:
-    dataset="[A-Za-z0-9][A-Za-z0-9_-]*",
+    dataset="(?!drops_)[A-Za-z0-9][A-Za-z0-9_-]*",
+    stretched="[A-Za-z0-9][A-Za-z0-9_-]*",
 
 
 rule synthetic_data:
@@ -80,11 +83,30 @@ rule fit_G:
         "../../scripts/fit_G.py"
 
 
+# G of one declared stretched-drop file (measurements kind stretched_drops): each drop's h0 and its steady
+# heights at the speed steps against the FEM surface, errors in h0 and h (rtgel.calibration).
+rule fit_G_drops:
+    input:
+        drops=stretched_drops_input,
+        fem=FEM_DATASET,
+    output:
+        nc=f"{FITS}/G_drops_{{stretched}}.nc",
+        csv=f"{FITS}/G_drops_{{stretched}}.csv",
+    log:
+        f"{LOGS}/fit_G_drops_{{stretched}}.log",
+    params:
+        drops=stretched_drops_param,
+        level=config["fit"]["ci_level"],
+    script:
+        "../../scripts/fit_G_drops.py"
+
+
 rule fit_summary:
     input:
         initial=expand(f"{FITS}/initial_{{dataset}}.csv", dataset=drop_sets(config)),
         beta=f"{FITS}/beta.csv",
         hairs=expand(f"{FITS}/G_{{dataset}}.csv", dataset=hair_sets(config)),
+        drops=drop_fit_files("csv"),
     output:
         f"{FITS}/summary.csv",
     log:

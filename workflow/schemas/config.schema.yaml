@@ -126,13 +126,19 @@ properties:
       additionalProperties: false
       required: [name, path, kind, experiment]
       properties:
-        name: {type: string, pattern: "^(?!synthetic_)[A-Za-z0-9][A-Za-z0-9_-]*$"}
+        name: {type: string, pattern: "^(?!synthetic_|drops_)[A-Za-z0-9][A-Za-z0-9_-]*$"}
         path: {type: string, minLength: 1}
-        kind: {enum: [hairs, drops]}
+        kind:
+          enum: [hairs, drops, stretched_drops]
+          description: "hairs: fit alpha~, G; drops: fit mu, sigma; stretched_drops: drops before/after each speed step, fit G (results/fits/G_drops_<name>.nc)"
         experiment: {type: string}
         column: {type: string, minLength: 1}
         unit: {type: string, description: "lc (h/l_c), m, mm or um"}
         initial: {type: string, description: drop set for mu, sigma (default fit.initial)}
+        rel_err:
+          type: number
+          exclusiveMinimum: 0
+          description: "stretched_drops: sd of h0 and h relative to the value where the file has no error columns (default rtgel.calibration.DEFAULT_REL_ERR = 0.03)"
 
   fem:
     type: object
