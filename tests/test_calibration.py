@@ -359,3 +359,66 @@ def test_register_adds_both_subcommands():
     cli_calibration.register(parser.add_subparsers(dest="command"))
     assert parser.parse_args(["fit-drops", "x.csv"]).func is cli_calibration.run_fit_drops
     assert parser.parse_args(["predict", "--G", "1", "--omega2", "900"]).func is cli_calibration.run_predict
+
+
+# --------------------------------------------------------------------------------------------------
+# The workflow: measurements of kind stretched_drops
+# --------------------------------------------------------------------------------------------------
+
+
+def _stretched(tmp_path, text=None, **extra):
+    """A tiny config declaring one stretched-drop file (the synthetic Fig. 2 set unless text is given)."""
+    cfg = tiny_config()
+    (tmp_path / "data").mkdir(parents=True, exist_ok=True)
+    path = tmp_path / "data/steps.csv"
+    path.write_text(SYNTHETIC.read_text() if text is None else text)
+    cfg["measurements"] = [{"name": "steps", "path": "data/steps.csv", "kind": "stretched_drops", "experiment": "fig2_pdms", **extra}]
+    return cfg
+
+
+@pytest.mark.parametrize(
+    "text, extra, words",
+    [
+        ("drop,omega2_rpm,h0_mm,h_mm\nd1,800,0.4,0.5\nd1,900,0.4,x\n", {}, ["steps.csv, row 2", "non-numeric"]),
+        ("drop,h0_mm,h_mm\nd1,0.4,0.5\n", {}, ["no omega2_rpm column"]),
+        ("drop,omega2_rpm,h0_mm,h_mm\nd1,300,0.4,0.5\n", {}, ["steps.csv, row 1", "must exceed"]),
+        (None, {"column": "h_mm"}, ["do not apply to kind stretched_drops"]),
+    ],
+)
+def test_stretched_drop_declarations_are_checked_at_start_up(tmp_path, monkeypatch, text, extra, words):
+    """Against the error contract of data/README.md: a bad stretched-drop file or declaration stops the config
+    check, naming the file and row (rtgel.config.check_config, run before any job)."""
+    from rtgel.config import check_config
+
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ValueError) as err:
+        check_config(_stretched(tmp_path, text, **extra))
+    assert all(w in str(err.value) for w in words), err.value
+
+
+def test_stretched_drops_are_planned_and_the_default_run_is_not(tmp_path):
+    """Against the rule graph: a declared set gets fit_G_drops and enters summary.csv and Fig. 3; the shipped
+    config declares none (the default run's outputs stay as they were)."""
+    from conftest import load_config
+
+    assert not [m for m in load_config()["measurements"] if m["kind"] == "stretched_drops"]
+    proc = run_snakemake(tmp_path, _stretched(tmp_path), "-n", "results/fits/summary.csv", "results/figures/lambda_alpha.png")
+    assert "fit_G_drops" in proc.stdout and "results/fits/G_drops_steps.nc" in proc.stdout
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_workflow_fits_a_declared_stretched_drop_set(tmp_path):
+    """Against the rule contract (results/fits/G_drops_<name>.nc, summary rows, Fig. 3), on the tiny config's coarse
+    FEM family (h0/l_c 0.5, 1; alpha <= 2): the few small drops it covers are fitted, the others left out and listed.
+    G itself is not checked here: a reach of alpha <= 2 leaves out the drops stretched most, which biases G up
+    (379 Pa); the full family's recovery of 224 Pa is test_synthetic_drop_set_recovers_G."""
+    run_snakemake(tmp_path, _stretched(tmp_path), "results/fits/G_drops_steps.nc", "results/figures/lambda_alpha.png")
+    ds = read_dataset(tmp_path / "results/fits/G_drops_steps.nc")
+    a = ds.attrs
+    assert a["generating_rule"] == "fit_G_drops" and a["synthetic"] == "true" and a["model"] == "fem"
+    assert 0 < a["n_used"] < ds.sizes["row"] and a["excluded"] != "none"
+    assert 0 < a["G_low_Pa"] <= a["G_Pa"] <= a["G_high_Pa"] < math.inf
+    rows = pd.read_csv(tmp_path / "results/fits/G_drops_steps.csv")
+    assert set(rows.quantity) >= {"G_Pa", "n_used"} and set(rows.dataset) == {"steps"}
+    assert (tmp_path / "results/figures/lambda_alpha.png").stat().st_size > 0
