@@ -422,3 +422,18 @@ def test_workflow_fits_a_declared_stretched_drop_set(tmp_path):
     rows = pd.read_csv(tmp_path / "results/fits/G_drops_steps.csv")
     assert set(rows.quantity) >= {"G_Pa", "n_used"} and set(rows.dataset) == {"steps"}
     assert (tmp_path / "results/figures/lambda_alpha.png").stat().st_size > 0
+
+
+def test_fig2c_reads_a_multi_step_drop_file(tmp_path):
+    """Against the file itself: Fig. 2C's measured points from a stretched-drop file (omega2_rpm as Omega, heights
+    in mm; l_c columns converted with the run's l_c) are the file's rows."""
+    from rtgel.plotting import stretching
+
+    m = stretching.read_measured(SYNTHETIC)
+    raw = pd.read_csv(SYNTHETIC, comment="#")
+    assert list(m.omega_rpm) == list(raw.omega2_rpm) and list(m.h_mm) == list(raw.h_mm)
+    lc = write(tmp_path / "lc.csv", "drop,omega2_rpm,h0_over_lc,h_over_lc\nd1,800,1.0,1.2\n")
+    mm = stretching._measured_mm(stretching.read_measured(lc), 0.5)
+    assert mm.h_mm.tolist() == [0.6] and mm.h0_mm.tolist() == [0.5]
+    with pytest.raises(ValueError, match="missing columns"):
+        stretching.read_measured(write(tmp_path / "bad.csv", "drop,h0_mm\nd1,0.4\n"))
