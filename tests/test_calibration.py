@@ -395,6 +395,7 @@ def test_stretched_drop_declarations_are_checked_at_start_up(tmp_path, monkeypat
     assert all(w in str(err.value) for w in words), err.value
 
 
+@pytest.mark.workflow
 def test_stretched_drops_are_planned_and_the_default_run_is_not(tmp_path):
     """Against the rule graph: a declared set gets fit_G_drops and enters summary.csv and Fig. 3; the shipped
     config declares none (the default run's outputs stay as they were)."""
