@@ -119,6 +119,12 @@ fem:
     root_zone_z: 0.0
     refine_root_zone: 1.0
     root_zone_hmin: 0.0
+  # Mixed element: taylor_hood (P2/P1) or p2bubble_p1disc (P2 + cubic bubbles / discontinuous P1,
+  # locally incompressible: element-mean J = 1, where Taylor-Hood's spans [0.08, 2.8] at alpha = 10
+  # for h0 = 1 l_c; about 1.1x the cost per curve with condense), measured in
+  # docs/physics.md#incompressibility; switching the default is the next step, with validity tracking.
+  element: taylor_hood
+  condense: true                     # static condensation of p2bubble_p1disc's bubbles and linear pressures
   alpha_max: 20.0                    # requested alphas 0, alpha_step, ..., alpha_max
   alpha_step: 0.25
   save_alpha: [2.0, 4.0, 6.0, 8.0, 10.0, 12.0]   # alphas at which the deformed mesh and 2W/G are saved

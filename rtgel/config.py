@@ -34,6 +34,13 @@ def settings_from_config(fem_cfg):
     )
 
 
+def element_from_config(fem_cfg):
+    """(element, condense) from config.yaml's `fem` section: the mixed element
+    (rtgel.fem.neohooke.ELEMENTS; absent: taylor_hood) and whether its element-local dofs are
+    condensed (absent: true; Taylor-Hood has none)."""
+    return fem_cfg.get("element", "taylor_hood"), bool(fem_cfg.get("condense", True))
+
+
 def shape_keys(shapes_cfg) -> list[str]:
     """Job keys of the shape family, known before the shapes exist: 'h<value>' per configured
     h0/l_c (as written with %g) and 'limit' for the stability-limit drop if it is included."""

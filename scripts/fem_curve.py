@@ -4,7 +4,7 @@ import logging
 import time
 
 from rtgel.datasets import read_dataset, write_dataset
-from rtgel.config import settings_from_config
+from rtgel.config import element_from_config, settings_from_config
 from rtgel.fem.curves import alpha_grid, solve_drop
 from rtgel.pendant import select_shape
 
@@ -13,6 +13,7 @@ cfg = snakemake.params.fem
 key = snakemake.wildcards.key
 r, z, h0, beta = select_shape(read_dataset(snakemake.input.shapes), key)
 spec, newton, continuation = settings_from_config(cfg)
+element, condense = element_from_config(cfg)
 wall0, cpu0 = time.perf_counter(), time.process_time()
 ds = solve_drop(
     r,
@@ -25,6 +26,8 @@ ds = solve_drop(
     cfg["film_height"],
     cfg.get("cell_radius"),
     threads=snakemake.threads,
+    element=element,
+    condense=condense,
 )
 wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
 ds.attrs["shape_key"] = key

@@ -13,11 +13,15 @@ it records and the stepping class that fills it, each only meaningful with the o
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from dataclasses import dataclass
 
 import numpy as np
+
+#: One line per solved requested alpha (the FEM jobs send it to their log file, for `tail -f`).
+log = logging.getLogger(__name__)
 
 #: Status codes of the curve points, written into the datasets (``flag_meanings`` spells them out).
 STATUS_CONVERGED = 0
@@ -137,9 +141,21 @@ class _Path:
         p.factorisations = pb.last_factorisations
         p.residual = res
         p.volume_change = pb.volume_change()
+        if log.isEnabledFor(logging.INFO):
+            log_point(pb, p)
         if self.on_save is not None and p.alpha in self.save:
             self.on_save(pb, p.alpha)
         self.i += 1
+
+
+def log_point(problem, p: CurvePoint) -> None:
+    """The progress line of a solved point: its load, stretch and Newton work, with the range of the
+    element-mean det F and the largest mean stress (problem.progress, a few ms a point)."""
+    q = problem.progress()
+    log.info(
+        "alpha %g: lambda %.6g, %d Newton iterations (%d factorisations), element-mean J [%.6g, %.6g], max sigma_m %.4g G",
+        p.alpha, p.stretch, p.newton_iterations, p.factorisations, q["J_mean_min"], q["J_mean_max"], q["sigma_m_max"],
+    )
 
 
 class Continuation:
@@ -224,7 +240,9 @@ class Continuation:
         """The curve's message and step counts; a failed tip-controlled step is checked for a loss
         of stability (Newton stagnates there because the path ends, not because the solver fails)."""
         curve = self.curve
-        if self.message.startswith("stopped: tip-controlled continuation failed") and self.problem.excess_negative_eigenvalues() > 0:
+        # the dense inertia count needs the uncondensed tangent (the condensed form's is left unchecked)
+        failed = self.message.startswith("stopped: tip-controlled continuation failed") and not self.problem.condense
+        if failed and self.problem.excess_negative_eigenvalues() > 0:
             curve.stability_lost = True
             self.message = (
                 f"stopped: the equilibrium lost stability beyond alpha = {self.alpha:.6g}, lambda = {self.lam:.6g} (the "

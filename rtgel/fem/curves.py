@@ -60,13 +60,16 @@ def solve_drop(
     film_height: float | None = None,
     radius: float | None = None,
     threads: int = 1,
+    element: str = "taylor_hood",
+    condense: bool = True,
 ):
     """lambda(alpha) of the drop with profile (r, z) (tip to foot, l_c) as an xarray Dataset.
 
     Builds the unit cell (rtgel.fem.cell), follows the load from alpha = 0 through `alphas`, and at
     the `save_alphas` records the deformed free surface, the deformed mesh and 2W/G (Fig. 2B).
     `film_height` and `radius` default to the paper's cell (FILM_HEIGHT, CELL_RADIUS);
-    `threads` pins NGSolve's task manager to that many threads.
+    `threads` pins NGSolve's task manager to that many threads; `element` and `condense` choose the
+    mixed element (rtgel.fem.neohooke.mixed_space).
     """
     import ngsolve as ng
 
@@ -78,7 +81,7 @@ def solve_drop(
     save_alphas = np.array([alphas[np.argmin(abs(alphas - a))] for a in save_alphas])
     with ng.TaskManager():
         cell = build_cell(r, z, film_height, radius, spec)
-        problem = NeoHookeanCell(cell, newton)
+        problem = NeoHookeanCell(cell, newton, element, condense)
         sr, sz, snormal = _surface_reference_points(cell)
         vr, vz, tris = problem.mesh_arrays()
         nsave = len(save_alphas)
@@ -119,7 +122,7 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
         "stress_unit": "shear modulus G",
         "film_height_lc": cell.film_height,
         "cell_radius_lc": cell.radius,
-        "formulation": "axisymmetric incompressible neo-Hookean, Taylor-Hood P%d/P%d, Newton + UMFPACK" % (cell.spec.order, cell.spec.order - 1),
+        "formulation": "axisymmetric incompressible neo-Hookean, %s, Newton + UMFPACK" % problem.element_description,
         "continuation_steps": curve.steps,
         "continuation_failed_steps": curve.failed_steps,
         "continuation_tip_steps": curve.tip_steps,

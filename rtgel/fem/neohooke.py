@@ -10,7 +10,8 @@ The paper's FEM model (Materials and Methods), with NGSolve in place of COMSOL:
 
   and every integrand is weighted by r (the 2 pi is dropped). Quadrature points never lie on r = 0,
   so u_r / r is safe inside integrals.
-* Incompressibility: mixed displacement-pressure (Taylor-Hood, order k / k-1); the Lagrangian
+* Incompressibility: mixed displacement-pressure, the element chosen by `mixed_space` (Taylor-Hood
+  P_k / P_(k-1), or the locally incompressible P2 + cubic bubbles / discontinuous P1); the Lagrangian
 
       L(u, p) = integral of [ W(F) - p (det F - 1) - b u_z ] r dr dz
 
@@ -36,22 +37,55 @@ import numpy as np
 from .newton import NewtonSettings, SaddlePointNewton
 
 
+#: The mixed elements (config.yaml fem.element; docs/physics.md#incompressibility).
+ELEMENTS = ("taylor_hood", "p2bubble_p1disc")
+
+
+def mixed_space(mesh, order: int, element: str = "taylor_hood", condense: bool = True):
+    """The product space (u, p) of the element, and whether its forms condense element-local dofs.
+
+    taylor_hood: continuous P_k / P_(k-1); det F = 1 holds only weakly, against continuous pressures
+    (`condense` is ignored: at k = 2 it has no element-local dofs). p2bubble_p1disc: P2 plus cubic bubbles
+    / discontinuous P1, inf-sup stable with an element-wise pressure, so every element's r-weighted
+    mean of det F is 1 (local incompressibility). With `condense` its bubbles and the linear part of
+    each element's pressure are eliminated element by element; the element-constant pressure stays
+    global, because the local block of the bubbles (2 dofs) against all 3 pressure dofs is singular.
+    The factorised system is then P2 plus one pressure per element.
+    """
+    import ngsolve as ng
+
+    if element not in ELEMENTS:
+        raise ValueError(f"unknown element {element!r}: one of {ELEMENTS}")
+    dirichlet = dict(dirichletx="base|axis|outer", dirichlety="base")
+    if element == "taylor_hood":
+        return ng.VectorH1(mesh, order=order, **dirichlet) * ng.H1(mesh, order=order - 1), False
+    if order != 2:
+        raise ValueError(f"p2bubble_p1disc is an order-2 element (mesh order {order})")
+    V = ng.VectorH1(mesh, order=2, orderinner=3, **dirichlet)
+    Q = ng.L2(mesh, order=1)
+    if condense:
+        # Dof 0 of NGSolve's orthogonal L2 basis is the element constant. The product space copies
+        # the coupling types when it is built (later changes are not seen), so set them here.
+        for el in mesh.Elements(ng.VOL):
+            Q.SetCouplingType(Q.GetDofNrs(el)[0], ng.COUPLING_TYPE.INTERFACE_DOF)
+    return V * Q, bool(condense)
+
+
 class NeoHookeanCell(SaddlePointNewton):
     """The discrete saddle-point problem of one unit cell, with its state (u, p) and load alpha.
 
     `cell` is a rtgel.fem.cell.Cell; the drop height h0 (l_c) converts alpha into the body force.
-    The solver (newton, tangent, state, the inertia check) comes from rtgel.fem.newton.
+    `element` and `condense` choose the mixed space (mixed_space). The solver (newton, tangent,
+    state, the inertia check) comes from rtgel.fem.newton.
     """
 
-    def __init__(self, cell, newton: NewtonSettings | None = None):
+    def __init__(self, cell, newton: NewtonSettings | None = None, element: str = "taylor_hood", condense: bool = True):
         import ngsolve as ng
 
         self.cell = cell
+        self.element = element
         mesh = cell.mesh
-        k = cell.spec.order
-        V = ng.VectorH1(mesh, order=k, dirichletx="base|axis|outer", dirichlety="base")
-        Q = ng.H1(mesh, order=k - 1)
-        self.fes = V * Q
+        self.fes, condense = mixed_space(mesh, cell.spec.order, element, condense)
         gf = ng.GridFunction(self.fes)
         self.u, self.p = gf.components
         #: body force density b = alpha l_c / h0 (rho g_eff l_c / G)
@@ -65,7 +99,7 @@ class NeoHookeanCell(SaddlePointNewton):
         J = ng.Det(F)
         W = 0.5 * (ng.Trace(C) - 3)
         energy = W - p * (J - 1) - load * u[1]
-        form = ng.BilinearForm(self.fes, symmetric=False)
+        form = ng.BilinearForm(self.fes, symmetric=False, condense=condense)
         form += ng.Variation((energy * r).Compile() * ng.dx)
 
         # The load vector d(residual)/d(load) = -(e_z, v) r: for the tangent predictor and tip control.
@@ -73,7 +107,7 @@ class NeoHookeanCell(SaddlePointNewton):
         force = ng.LinearForm(self.fes)
         force += v[1] * r * ng.dx
         force.Assemble()
-        super().__init__(form, gf, load, force, newton)
+        super().__init__(form, gf, load, force, newton, condense)
 
         self.reference_volume = ng.Integrate(r * ng.dx, mesh)
         Fg = self.deformation_gradient(self.u)
@@ -89,6 +123,14 @@ class NeoHookeanCell(SaddlePointNewton):
         moment = ng.Integrate(ng.IfPos(ng.y, ng.y, 0) * r * ng.dx, mesh)
         self.work_vector = self.force.vec.CreateVector()
         self.work_vector.data = (self.h0 / moment) * self.force.vec
+
+    @property
+    def element_description(self) -> str:
+        """The mixed element in words, for the datasets' `formulation` attribute."""
+        k = self.cell.spec.order
+        if self.element == "taylor_hood":
+            return "Taylor-Hood P%d/P%d" % (k, k - 1)
+        return "P2 + cubic bubbles / discontinuous P1" + (" (bubbles and linear pressures condensed)" if self.condense else "")
 
     @staticmethod
     def deformation_gradient(u):
@@ -174,6 +216,29 @@ class NeoHookeanCell(SaddlePointNewton):
         import ngsolve as ng
 
         return self._I1 * ng.IfPos(self._J, self._J, 1e-12) ** (-2.0 / 3.0) - 3
+
+    def mean_stress(self):
+        """sigma_m / G = tr(sigma) / 3 with sigma = b / J - p I, the Cauchy stress of W - p (det F - 1)
+        (b = F F^T; at det F = 1 this is G b - p I): hydrostatic tension where positive."""
+        return self._I1 / (3 * self._J) - self.p
+
+    def progress(self) -> dict:
+        """Cheap observables of the state for the job log (docs/physics.md#incompressibility).
+
+        J_mean_min, J_mean_max: the range of the elements' r-weighted means of det F (exactly 1 for
+        p2bubble_p1disc, whose pressure tests det F = 1 element by element); sigma_m_max: the
+        largest mean stress at the element centres (a lower bound of the pointwise maximum).
+        """
+        import ngsolve as ng
+
+        mesh = self.cell.mesh
+        if getattr(self, "_centres", None) is None:
+            centre = ng.IntegrationRule(points=[(1 / 3, 1 / 3)], weights=[0.5])
+            self._centres = mesh.MapToAllElements(centre, ng.VOL)
+            self._element_moment = np.asarray(ng.Integrate(ng.x * ng.dx, mesh, element_wise=True))
+        j_mean = np.asarray(ng.Integrate(self._J * ng.x * ng.dx, mesh, element_wise=True)) / self._element_moment
+        sigma_m = np.asarray(self.mean_stress()(self._centres)).ravel()
+        return dict(J_mean_min=float(j_mean.min()), J_mean_max=float(j_mean.max()), sigma_m_max=float(sigma_m.max()))
 
     # -- fields for Fig. 2B ---------------------------------------------------------------------
 

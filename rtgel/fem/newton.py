@@ -6,7 +6,9 @@ pressure), the load parameter and the load vector, plus the displacement functio
 bordered (displacement-controlled) solve prescribes.
 
 * Newton with a direct solver (UMFPACK, which pivots through the zero pressure block); a
-  factorisation is reused (chord steps) while the residual contracts fast enough.
+  factorisation is reused (chord steps) while the residual contracts fast enough. With static
+  condensation the factorisation is of the Schur complement on the coupling dofs and every solve
+  recovers the element-local dofs (NGSolve's harmonic extension and inner solve).
 * The bordered solve: a displacement is prescribed and the load is the extra unknown, solved with two
   back-substitutions of one factorisation (this is how the continuation passes load maxima).
 * The tangent inertia: the number of negative eigenvalues beyond the pressure dofs, which flags a
@@ -50,15 +52,20 @@ class SaddlePointNewton:
 
     tip_vector: object
 
-    def __init__(self, form, gf, load, force, settings: NewtonSettings | None = None):
+    def __init__(self, form, gf, load, force, settings: NewtonSettings | None = None, condense: bool = False):
         self.form = form
         self.gf = gf
         self.load = load
         self.force = force
         self.newton_settings = settings or NewtonSettings()
+        self.condense = condense
         fes = gf.space
-        self.freedofs = fes.FreeDofs()
-        self._free_mask = np.array([self.freedofs[i] for i in range(len(self.freedofs))], dtype=bool)
+        # what the factorisation sees (the coupling dofs when condensed) ...
+        self.freedofs = fes.FreeDofs(coupling=condense)
+        # ... and where the residual carries equations (every free dof)
+        free = fes.FreeDofs()
+        self._free_mask = np.array([free[i] for i in range(len(free))], dtype=bool)
+        self._rhs = gf.vec.CreateVector()
         self.res = gf.vec.CreateVector()
         self.du = gf.vec.CreateVector()
         self.work = gf.vec.CreateVector()
@@ -93,8 +100,20 @@ class SaddlePointNewton:
         self.factorisations += 1
 
     def solve(self, rhs, out) -> None:
-        """out = K^{-1} rhs with the last factorisation (free dofs; zero on Dirichlet dofs)."""
-        out.data = self._inv * rhs
+        """out = K^{-1} rhs with the last factorisation (free dofs; zero on Dirichlet dofs).
+
+        Condensed: eliminate the local dofs from rhs, solve the Schur complement, extend the
+        coupling part into the elements and add the local solve (as ngsolve.solvers.Newton does).
+        """
+        if not self.condense:
+            out.data = self._inv * rhs
+            return
+        f = self._rhs
+        f.data = rhs
+        f.data += self.form.harmonic_extension_trans * f
+        out.data = self._inv * f
+        out.data += self.form.harmonic_extension * out
+        out.data += self.form.inner_solve * f
 
     def tangent(self, out) -> None:
         """d(state)/d(load) from the last factorisation (K du = f), for the predictor."""
@@ -189,9 +208,17 @@ class SaddlePointNewton:
         equilibrium has lost stability (a bifurcation or a load maximum passed). The inertia comes
         from a dense symmetric LDL^T (Bunch-Kaufman, scipy.linalg.ldl): a diagnostic for a
         failed continuation, seconds on the default meshes, not for every step.
+
+        Refused (ValueError) for a condensed form: its matrix is then the Schur complement on the
+        coupling dofs, whose inertia is not the tangent's.
         """
         import scipy.sparse as sp
         from scipy.linalg import ldl
+
+        if self.condense:
+            raise ValueError(
+                "excess_negative_eigenvalues needs the uncondensed tangent: build the problem with condense=False"
+            )
 
         self.form.AssembleLinearization(self.gf.vec)
         self._stale = True  # the matrix changed under the factorisation: refresh it next time

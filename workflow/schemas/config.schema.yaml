@@ -158,6 +158,14 @@ properties:
           root_zone_z: {type: number, minimum: 0}
           refine_root_zone: {type: number, exclusiveMinimum: 0, maximum: 1}
           root_zone_hmin: {type: number, minimum: 0}
+      element:
+        enum: [taylor_hood, p2bubble_p1disc]
+        default: taylor_hood
+        description: "mixed element (rtgel.fem.neohooke.mixed_space): Taylor-Hood P2/P1 or P2 + cubic bubbles / discontinuous P1"
+      condense:
+        type: boolean
+        default: true
+        description: static condensation of the element-local dofs (p2bubble_p1disc; Taylor-Hood has none)
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
       save_alpha:
