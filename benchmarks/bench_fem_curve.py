@@ -1,12 +1,14 @@
-"""Time one lambda(alpha) curve of the FEM stage (issue 3's performance target).
+"""Time one lambda(alpha) curve of the FEM stage per mixed element (fem.element, rtgel.fem.neohooke).
 
 One drop (default h0/l_c = 1), alpha from 0 to 12 in steps of 0.25 (49 output points), the
-default mesh of config.yaml, one thread (NGSolve and BLAS). Prints the time of the curve
-(best of --repeat runs, wall and CPU), Newton iterations and factorisations per output point,
-and the ratio to the floor: one Jacobian assembly plus one factorisation per output point, timed
-on the same mesh. Not a test: run it by hand,
+default mesh of config.yaml, one thread (NGSolve and BLAS), for Taylor-Hood and for
+p2bubble_p1disc condensed (and, with --uncondensed, uncondensed). Prints per element the time of
+the curve (best of --repeat runs, wall and CPU), the dofs (total and factorised), Newton iterations
+and factorisations per output point, the ratio to its own floor (one Jacobian assembly plus one
+factorisation per output point, timed on the same mesh) and the ratio of its CPU time to
+Taylor-Hood's. Not a test: run it by hand,
 
-    python benchmarks/bench_fem_curve.py [--h0 1.0] [--repeat 3]
+    python benchmarks/bench_fem_curve.py [--h0 1.0] [--repeat 3] [--uncondensed]
 """
 
 import os
@@ -23,7 +25,7 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
 from rtgel.config import settings_from_config  # noqa: E402
-from rtgel.fem.cell import build_cell  # noqa: E402
+from rtgel.fem.cell import CELL_RADIUS, build_cell  # noqa: E402
 from rtgel.fem.continuation import continuation  # noqa: E402
 from rtgel.fem.curves import alpha_grid  # noqa: E402
 from rtgel.fem.neohooke import NeoHookeanCell  # noqa: E402
@@ -32,36 +34,26 @@ from rtgel.pendant import pendant_drop  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--h0", type=float, default=1.0)
-    ap.add_argument("--alpha-max", type=float, default=12.0)
-    ap.add_argument("--alpha-step", type=float, default=0.25)
-    ap.add_argument("--repeat", type=int, default=3)
-    args = ap.parse_args()
-    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())["fem"]
+def time_curve(drop, alphas, cfg, element, condense, repeat):
+    """The best of `repeat` runs (by CPU time) of one curve with this element, from meshing on."""
     spec, newton, cont = settings_from_config(cfg)
-    ng.SetNumThreads(1)
-    drop = pendant_drop(args.h0)
-    alphas = alpha_grid(args.alpha_max, args.alpha_step)
-
     best = None
-    for _ in range(args.repeat):
+    for _ in range(repeat):
         w0, c0 = time.perf_counter(), time.process_time()
         with ng.TaskManager():
-            cell = build_cell(drop.r, drop.z, cfg["film_height"], cfg.get("cell_radius"), spec)
-            problem = NeoHookeanCell(cell, newton)
+            cell = build_cell(drop.r, drop.z, cfg["film_height"], cfg.get("cell_radius", CELL_RADIUS), spec)
+            problem = NeoHookeanCell(cell, newton, element, condense)
             w1, c1 = time.perf_counter(), time.process_time()
             curve = continuation(problem, alphas, cont)
         w2, c2 = time.perf_counter(), time.process_time()
-        run = dict(wall=w2 - w0, cpu=c2 - c0, setup_wall=w1 - w0, setup_cpu=c1 - c0, curve=curve, problem=problem)
+        run = dict(wall=w2 - w0, cpu=c2 - c0, setup_cpu=c1 - c0, curve=curve, problem=problem)
         if best is None or run["cpu"] < best["cpu"]:
             best = run
+    return best
 
-    curve, problem = best["curve"], best["problem"]
-    n = len(alphas)
-    # the floor: one assembly + one factorisation per output point, timed at the final state
-    reps = 10
+
+def floor_times(problem, reps=10):
+    """CPU time of one assembly + factorisation and of one residual, at the problem's final state."""
     with ng.TaskManager():
         t = time.process_time()
         for _ in range(reps):
@@ -71,18 +63,59 @@ def main():
         for _ in range(reps):
             problem.residual()
         t_res = (time.process_time() - t) / reps
+    return t_fact, t_res
+
+
+def report(name, run, n, repeat, reference_cpu):
+    curve, problem = run["curve"], run["problem"]
+    q = problem.progress()
+    t = time.process_time()
+    for _ in range(10):
+        problem.progress()
+    t_log = (time.process_time() - t) / 10
+    t_fact, t_res = floor_times(problem)
     floor = n * t_fact
     status = curve.array("status")
-    print(f"drop h0/l_c = {args.h0}, alpha 0..{args.alpha_max} step {args.alpha_step}: {n} output points")
-    print(f"mesh: {problem.cell.mesh.ne} triangles, {problem.fes.ndof} dofs (P{spec.order}/P{spec.order - 1}), one thread")
-    print(f"curve: {best['cpu']:.2f} s CPU ({best['wall']:.2f} s wall), of which mesh+setup {best['setup_cpu']:.2f} s CPU  [best of {args.repeat}]")
+    print(f"-- {name}: {problem.element_description}")
+    print(f"mesh: {problem.cell.mesh.ne} triangles, {problem.fes.ndof} dofs, {sum(problem.freedofs)} factorised, one thread")
+    print(f"curve: {run['cpu']:.2f} s CPU ({run['wall']:.2f} s wall), of which mesh+setup {run['setup_cpu']:.2f} s CPU  [best of {repeat}]")
     print(f"converged points: {int(np.sum(status == 0))}/{n}; {curve.message}")
-    print(f"continuation steps {curve.steps} (failed {curve.failed_steps}, tip-controlled {curve.tip_steps})")
+    print(f"continuation steps {curve.steps} (failed {curve.failed_steps}, tip-controlled {curve.tip_steps}); "
+          f"{curve.factorisations} factorisations")
     print(f"Newton iterations per output point: {np.mean(curve.array('newton_iterations')[1:]):.2f} "
           f"(all steps: {curve.residual_evaluations / n:.2f} residuals, {curve.factorisations / n:.2f} factorisations per point)")
     print(f"one assembly + factorisation: {1e3 * t_fact:.1f} ms CPU; one residual: {1e3 * t_res:.1f} ms CPU")
-    print(f"floor (one assembly + one factorisation per output point): {floor:.2f} s; ratio curve/floor = {best['cpu'] / floor:.2f}")
-    print(f"target <= 3 s per curve on one core: {'met' if best['cpu'] <= 3.0 else 'missed'} (CPU time)")
+    print(f"floor (one assembly + one factorisation per output point): {floor:.2f} s; ratio curve/floor = {run['cpu'] / floor:.2f}")
+    print(f"at alpha = {curve.alphas[-1]:g}: element-mean J in [{q['J_mean_min']:.6g}, {q['J_mean_max']:.6g}], "
+          f"max sigma_m at element centres {q['sigma_m_max']:.4g} G")
+    print(f"progress log line: {1e3 * t_log:.1f} ms CPU ({100 * t_log * curve.steps / run['cpu']:.1f}% of the mean step)")
+    print(f"CPU time against Taylor-Hood: x{run['cpu'] / reference_cpu:.2f}")
+    print(f"target <= 3 s per curve on one core: {'met' if run['cpu'] <= 3.0 else 'missed'} (CPU time)")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--h0", type=float, default=1.0)
+    ap.add_argument("--alpha-max", type=float, default=12.0)
+    ap.add_argument("--alpha-step", type=float, default=0.25)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--uncondensed", action="store_true", help="also time p2bubble_p1disc without condensation")
+    args = ap.parse_args()
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())["fem"]
+    ng.SetNumThreads(1)
+    drop = pendant_drop(args.h0)
+    alphas = alpha_grid(args.alpha_max, args.alpha_step)
+    n = len(alphas)
+    variants = [("taylor_hood", "taylor_hood", False), ("p2bubble_p1disc condensed", "p2bubble_p1disc", True)]
+    if args.uncondensed:
+        variants.append(("p2bubble_p1disc uncondensed", "p2bubble_p1disc", False))
+    print(f"drop h0/l_c = {args.h0}, alpha 0..{args.alpha_max} step {args.alpha_step}: {n} output points")
+    runs = [(name, time_curve(drop, alphas, cfg, element, condense, args.repeat)) for name, element, condense in variants]
+    for name, run in runs:
+        report(name, run, n, args.repeat, runs[0][1]["cpu"])
+    th, p2b = runs[0][1]["curve"].array("stretch"), runs[1][1]["curve"].array("stretch")
+    both = (alphas <= 6) & np.isfinite(th) & np.isfinite(p2b)
+    print(f"lambda, p2bubble_p1disc against Taylor-Hood, alpha <= 6: max |ratio - 1| = {np.max(np.abs(p2b[both] / th[both] - 1)):.2e}")
 
 
 if __name__ == "__main__":
