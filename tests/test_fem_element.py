@@ -11,6 +11,7 @@ import pytest
 
 ng = pytest.importorskip("ngsolve")
 
+from rtgel.fem import flat_layer
 from rtgel.fem.cell import MeshSpec, drop_cell
 from rtgel.fem.continuation import STATUS_CONVERGED, continuation
 from rtgel.fem.curves import alpha_grid, solve_drop
@@ -88,6 +89,20 @@ def test_dense_inertia_refuses_the_condensed_form(runs):
     is not the tangent's: the dense count refuses it rather than give a wrong number."""
     with pytest.raises(ValueError, match="uncondensed"):
         runs[1.0, "p2b"][0].excess_negative_eigenvalues()
+
+
+def test_sparse_inertia_on_the_flat_layer():
+    """Reference: the flat layer's published threshold (Mora et al. 2014, 6.2229 at kH = 2.12) and
+    the dense count. The sparse count on the constraint is 0 below it and 1 above it for the
+    condensed element, and equals the dense excess count for Taylor-Hood."""
+    cell = flat_layer.layer_cell(flat_layer.cell_radius(2.12, 1.0), 1.0, 0.25, 2)
+    condensed = NeoHookeanCell(cell, element="p2bubble_p1disc")
+    th = NeoHookeanCell(cell)
+    for alpha, expected in ((5.9, 0), (6.6, 1)):
+        flat_layer.base_state(condensed, alpha)
+        assert condensed.constrained_negative_eigenvalues() == expected
+        flat_layer.base_state(th, alpha)
+        assert th.constrained_negative_eigenvalues() == th.excess_negative_eigenvalues() == expected
 
 
 def test_unknown_element_and_order_are_refused():

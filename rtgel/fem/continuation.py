@@ -153,7 +153,7 @@ def log_point(problem, p: CurvePoint) -> None:
     element-mean det F and the largest mean stress (problem.progress, a few ms a point)."""
     q = problem.progress()
     log.info(
-        "alpha %g: lambda %.6g, %d Newton iterations (%d factorisations), element-mean J [%.6g, %.6g], max sigma_m %.4g G",
+        "alpha %g: lambda %.6g, %d Newton iterations, %d new factorisations, element-mean J [%.6g, %.6g], max sigma_m %.4g G",
         p.alpha, p.stretch, p.newton_iterations, p.factorisations, q["J_mean_min"], q["J_mean_max"], q["sigma_m_max"],
     )
 
@@ -240,9 +240,10 @@ class Continuation:
         """The curve's message and step counts; a failed tip-controlled step is checked for a loss
         of stability (Newton stagnates there because the path ends, not because the solver fails)."""
         curve = self.curve
-        # the dense inertia count needs the uncondensed tangent (the condensed form's is left unchecked)
-        failed = self.message.startswith("stopped: tip-controlled continuation failed") and not self.problem.condense
-        if failed and self.problem.excess_negative_eigenvalues() > 0:
+        pb = self.problem
+        # the dense count needs the uncondensed tangent; a condensed form gets the sparse one
+        count = pb.constrained_negative_eigenvalues if pb.condense else pb.excess_negative_eigenvalues
+        if self.message.startswith("stopped: tip-controlled continuation failed") and count() > 0:
             curve.stability_lost = True
             self.message = (
                 f"stopped: the equilibrium lost stability beyond alpha = {self.alpha:.6g}, lambda = {self.lam:.6g} (the "

@@ -101,6 +101,7 @@ class NeoHookeanCell(SaddlePointNewton):
         energy = W - p * (J - 1) - load * u[1]
         form = ng.BilinearForm(self.fes, symmetric=False, condense=condense)
         form += ng.Variation((energy * r).Compile() * ng.dx)
+        self._lagrangian = energy * r  # for the uncondensed tangent of the stability test
 
         # The load vector d(residual)/d(load) = -(e_z, v) r: for the tangent predictor and tip control.
         (v, q) = self.fes.TestFunction()
@@ -240,6 +241,41 @@ class NeoHookeanCell(SaddlePointNewton):
         sigma_m = np.asarray(self.mean_stress()(self._centres)).ravel()
         return dict(J_mean_min=float(j_mean.min()), J_mean_max=float(j_mean.max()), sigma_m_max=float(sigma_m.max()))
 
+    def constrained_negative_eigenvalues(self, penalty: float = 1e4) -> int:
+        """Negative eigenvalues of the tangent on the constraint: 0 on a stable equilibrium.
+
+        Finsler's lemma: the displacement Hessian A is positive definite on the kernel of the
+        linearised constraint B iff A + rho B^T D^-1 B is, for rho large enough (D: the diagonal of
+        the pressure mass matrix, so rho is in units of G). That matrix is displacement-sized and
+        sparse; its inertia comes from an LU without pivoting in SuperLU's symmetric mode (the
+        signs of diag U are those of an LDL^T). It assembles its own uncondensed tangent, so it
+        serves both elements, condensed or not, and leaves the Newton factorisation alone.
+        (docs/physics.md#tangent-inertia)
+        """
+        import ngsolve as ng
+        import scipy.sparse as sp
+        import scipy.sparse.linalg as spl
+
+        if getattr(self, "_stability_form", None) is None:
+            self._stability_form = ng.BilinearForm(self.fes, symmetric=False)
+            self._stability_form += ng.Variation(self._lagrangian.Compile() * ng.dx)
+            (_, p), (_, q) = self.fes.TnT()
+            mass = ng.BilinearForm(self.fes)
+            mass += p * q * ng.x * ng.dx
+            mass.Assemble()
+            nu = self.fes.components[0].ndof
+            self._u_dofs = np.flatnonzero(self._free_mask[:nu])
+            self._p_dofs = nu + np.flatnonzero(self._free_mask[nu:])
+            self._p_mass = _csr(mass.mat).diagonal()[self._p_dofs]
+        self._stability_form.AssembleLinearization(self.gf.vec)
+        K = _csr(self._stability_form.mat)
+        A = K[self._u_dofs][:, self._u_dofs]
+        B = K[self._p_dofs][:, self._u_dofs]
+        S = A + penalty * (B.T @ sp.diags(1.0 / self._p_mass) @ B)
+        lu = spl.splu((0.5 * (S + S.T)).tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                      options=dict(SymmetricMode=True))
+        return int(np.sum(lu.U.diagonal() < 0))
+
     # -- fields for Fig. 2B ---------------------------------------------------------------------
 
     def _eval(self, cf, r, z, normal=None):
@@ -281,3 +317,11 @@ class NeoHookeanCell(SaddlePointNewton):
         pts = np.array([v.point for v in mesh.vertices])
         tris = np.array([[v.nr for v in el.vertices] for el in mesh.Elements(ng.VOL)], dtype=np.int64)
         return pts[:, 0], pts[:, 1], tris
+
+
+def _csr(mat):
+    """An NGSolve sparse matrix as a scipy CSR matrix."""
+    import scipy.sparse as sp
+
+    val, col, ind = mat.CSR()
+    return sp.csr_matrix((np.asarray(val), np.asarray(col), np.asarray(ind)), shape=(mat.height, mat.width))

@@ -217,7 +217,8 @@ class SaddlePointNewton:
 
         if self.condense:
             raise ValueError(
-                "excess_negative_eigenvalues needs the uncondensed tangent: build the problem with condense=False"
+                "excess_negative_eigenvalues needs the uncondensed tangent: build the problem with condense=False "
+                "or count with constrained_negative_eigenvalues"
             )
 
         self.form.AssembleLinearization(self.gf.vec)
