@@ -5,7 +5,8 @@ predictor (settings.predictor: quadratic extrapolation or the tangent), halving 
 growth on easy steps, landing exactly on every requested alpha; where the curve rises steeply or
 passes a load maximum it switches to controlling a displacement (the tip's, or the load's
 work-conjugate one) with the bordered solve of rtgel.fem.newton, and back to load control on a
-gently rising branch.
+gently rising branch. Every solved requested alpha is logged (logger rtgel.fem.continuation, one
+line: the FEM jobs' progress in their log files); nothing of it enters the curve.
 
 It is one module, a little over 400 lines, because its parts are one idea: the settings, the curve
 it records and the stepping class that fills it, each only meaningful with the others.
