@@ -174,6 +174,11 @@ def one_sided_note(f: stats.AlphaTildeFit, what="G"):
     return _ONE_SIDED[what].format(a_min=f.alpha_tilde_min, a_bc=f.alpha_tilde_bc)
 
 
+MODELS = ("robust", "exact")
+#: How many of the largest hairs the robust fit's dataset reports alpha~ without (``PatternFit.influence``).
+INFLUENCE_K = 5
+
+
 @dataclass(frozen=True)
 class PatternFit:
     """alpha~ and G of one hair pattern (Eq. 4): the Eq. 3 fit ('eq3') and, given an FEM surface, its fit ('fem').
@@ -195,6 +200,16 @@ class PatternFit:
     lc_m: float
     g_eff_m_per_s2: float | None
     rho_kg_per_m3: float | None
+    #: 'exact' (Eq. 4, rtgel.stats.fit_alpha_tilde*) or 'robust' (observed heights, rtgel.stats.fit_alpha_tilde_robust*)
+    model: str = "exact"
+    drops: np.ndarray | None = None
+
+    def influence(self, key, k=INFLUENCE_K):
+        """The robust fit's leave-one-out alpha~ for the k largest hairs and every hair's contamination
+        posterior (rtgel.stats.influence); None for the exact model."""
+        if self.model != "robust":
+            return None
+        return stats.influence(self.y, self.fits[key], self.transforms[key], k=k, drops=self.drops)
 
     def fitted(self, key):
         """True when the fit found an estimate (no estimate: no G, no density)."""
@@ -217,15 +232,21 @@ class PatternFit:
         return float(stats.shear_modulus(self.fits[key].alpha_tilde_bc, self.rho_kg_per_m3, self.g_eff_m_per_s2, self.lc_m))
 
     def density(self, key, y):
-        """The fitted hair density of Eq. 4 at heights y (NaN without an estimate)."""
+        """The fitted hair density at heights y (NaN without an estimate): Eq. 4 (exact model), or the density
+        of the observed heights (robust model: Eq. 4 with the measurement error, and the contamination)."""
         f = self.fits[key]
         if not self.fitted(key):
             return np.full(np.size(y), np.nan)
+        if self.model == "robust":
+            L = stats.ObservedHairLikelihood(y, self.transforms[key], self.cut, stats.default_contamination_range(self.y))
+            return np.exp(L.logpdf(f.alpha_tilde, f.mu, f.sigma, f.measurement_error, f.contamination))
         return stats.HairDistribution(f.alpha_tilde, mu=f.mu, sigma=f.sigma, cut=self.cut, transform=self.transforms[key]).pdf(y)
 
 
 def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=stats.PAPER_MU, sigma=stats.PAPER_SIGMA,
-                drops=None, cut=stats.DEFAULT_CUT, fem=None, fem_extrapolate=None, level=0.95, bounds=(1e-3, 60.0)) -> PatternFit:
+                drops=None, cut=stats.DEFAULT_CUT, fem=None, fem_extrapolate=None, level=0.95, bounds=(1e-3, 60.0),
+                model="robust", measurement_error=None, contamination=stats.DEFAULT_CONTAMINATION,
+                error_floor=stats.DEFAULT_ERROR_FLOOR) -> PatternFit:
     """alpha~ (and G, given g_eff) of hair heights y = h/l_c by maximum likelihood (Eq. 4), with Eq. 3 and an FEM surface.
 
     drops: the initial pattern's drop heights h0/l_c. Given, alpha~ is fitted jointly with mu, sigma
@@ -233,10 +254,22 @@ def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=st
     (``stats.fit_alpha_tilde``). fem: the FEM family dataset (``stats.fem_stretch_table``); given, alpha~ is
     fitted with the FEM surface too, continued beyond its converged range as fem_extrapolate says (None or
     'none': not continued; 'eq3').
+
+    model: 'robust' (default: the likelihood of the observed heights, Eq. 4 with a multiplicative measurement
+    error sigma_m, measurement_error None: estimated on [error_floor, 0.3], and a contamination of weight
+    `contamination`, None: estimated; ``stats.fit_alpha_tilde_robust``, docs/physics.md "Observed heights") or
+    'exact' (Eq. 4 as the paper has it; measurement_error, contamination, error_floor play no part).
     """
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
     method = "fixed" if drops is None else "joint"
 
     def fit(transform):
+        if model == "robust":
+            options = dict(cut=cut, measurement_error=measurement_error, contamination=contamination, error_floor=error_floor, level=level, bounds=bounds)
+            if method == "joint":
+                return stats.fit_alpha_tilde_robust_joint(y, drops, transform, **options)
+            return stats.fit_alpha_tilde_robust(y, transform, mu=mu, sigma=sigma, **options)
         if method == "joint":
             return stats.fit_alpha_tilde_joint(y, drops, cut=cut, level=level, bounds=bounds, transform=transform)
         return stats.fit_alpha_tilde(y, mu=mu, sigma=sigma, cut=cut, level=level, bounds=bounds, transform=transform)
@@ -250,15 +283,19 @@ def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=st
     return PatternFit(
         y=np.asarray(y, float), fits=fits, transforms=transforms, method=method, beta=beta, mu=mu, sigma=sigma, cut=cut,
         level=level, n_drops=0 if drops is None else int(np.size(drops)), lc_m=lc_m, g_eff_m_per_s2=g_eff_m_per_s2,
-        rho_kg_per_m3=rho_kg_per_m3,
+        rho_kg_per_m3=rho_kg_per_m3, model=model, drops=None if drops is None else np.asarray(drops, float),
     )
 
 
-def hair_fits(name, y, beta, beta_note, mu, sigma, cut, exp, level=0.95, bounds=(1e-3, 60.0), fem=None, fem_extrapolate=None, truth=None, drops=None):
-    """``fit_pattern`` with the process numbers of an experiment dict, laid out by ``pattern_tables``: (dataset, rows)."""
+def hair_fits(name, y, beta, beta_note, mu, sigma, cut, exp, level=0.95, bounds=(1e-3, 60.0), fem=None, fem_extrapolate=None, truth=None, drops=None,
+              model="robust", measurement_error=None, contamination=stats.DEFAULT_CONTAMINATION, error_floor=stats.DEFAULT_ERROR_FLOOR):
+    """``fit_pattern`` with the process numbers of an experiment dict, with `model` and the other model side by side,
+    laid out by ``pattern_tables``: (dataset, rows)."""
     lc, g, rho = process_numbers(exp)
-    pf = fit_pattern(y, beta, lc, g, rho, mu=mu, sigma=sigma, drops=drops, cut=cut, fem=fem, fem_extrapolate=fem_extrapolate, level=level, bounds=bounds)
-    return pattern_tables(name, pf, beta_note, truth)
+    common = dict(mu=mu, sigma=sigma, drops=drops, cut=cut, fem=fem, fem_extrapolate=fem_extrapolate, level=level, bounds=bounds,
+                  measurement_error=measurement_error, contamination=contamination, error_floor=error_floor)
+    pf, *others = (fit_pattern(y, beta, lc, g, rho, model=m, **common) for m in [model] + [m for m in MODELS if m != model])
+    return pattern_tables(name, pf, beta_note, truth, compare=others)
 
 
 _LABELS = {"eq3": "Eq. 3", "fem": "FEM surface"}
@@ -323,31 +360,124 @@ def _fit_rows(name, pf: PatternFit, key, beta_note):
     return rows
 
 
-def pattern_tables(name, pf: PatternFit, beta_note, truth=None):
-    """One pattern's fits as the fit_G dataset and summary-table rows: (dataset, rows).
+def _robust_variables(pf: PatternFit, key, grid):
+    """The dataset variables of one robust fit: alpha~ and its Wilks interval, the nuisance parameters,
+    likelihood, density of the observed heights, G, and the influence of the largest hairs and the flags."""
+    f, label, level = pf.fits[key], _LABELS[key], pf.level
+    mu_how = "fitted jointly" if pf.method == "joint" else "held fixed"
+    how = lambda fixed: "held fixed" if fixed else "estimated"  # noqa: E731
+    data = {
+        f"alpha_tilde_{key}": _scalar(f.alpha_tilde, "1", f"ML alpha~ = rho g_eff l_c / G, observed-height likelihood ({label})"),
+        f"alpha_tilde_{key}_low": _scalar(f.ci_low, "1", f"{level:g} Wilks profile-likelihood interval, low ({label})"),
+        f"alpha_tilde_{key}_high": _scalar(f.ci_high, "1", f"{level:g} Wilks profile-likelihood interval, high ({label})"),
+        f"alpha_tilde_{key}_bc": _scalar(f.alpha_tilde_bc, "1", f"alpha~ (no support-edge bias to remove: the estimate; {label})"),
+        f"loglik_{key}": _scalar(f.loglik, "1", f"maximised log-likelihood ({label}; joint fit: drops + hairs)"),
+        f"aic_{key}": _scalar(f.aic, "1", f"AIC = 2 k - 2 loglik, k = {f.k} ({label})"),
+        f"measurement_error_{key}": _scalar(f.measurement_error, "1", f"relative measurement error sigma_m (log-sd; {how(f.measurement_error_fixed)}; {label})"),
+        f"contamination_{key}": _scalar(f.contamination, "1", f"contamination weight w ({how(f.contamination_fixed)}; {label})"),
+        f"mu_{key}": _scalar(f.mu, "1", f"mu of log(h0/l_c) used by the hair density ({mu_how}; {label})"),
+        f"sigma_{key}": _scalar(f.sigma, "1", f"sigma of log(h0/l_c) used by the hair density ({mu_how}; {label})"),
+    }
+    if pf.method == "joint":
+        data[f"mu_{key}_se"] = _scalar(f.mu_se, "1", f"standard error of the joint mu (observed information; {label})")
+        data[f"sigma_{key}_se"] = _scalar(f.sigma_se, "1", f"standard error of the joint sigma (observed information; {label})")
+    data[f"pdf_{key}"] = ("y_over_lc", pf.density(key, grid), {"units": "1", "long_name": f"fitted density of the observed hair heights ({label})"})
+    G = pf.shear_modulus(key)
+    if G is not None:
+        data[f"G_{key}"] = _scalar(G[0], "Pa", f"shear modulus G = rho g_eff l_c / alpha~ ({label})")
+        data[f"G_{key}_low"] = _scalar(G[1], "Pa", f"{level:g} interval of G, low ({label})")
+        data[f"G_{key}_high"] = _scalar(G[2], "Pa", f"{level:g} interval of G, high ({label})")
+        data[f"G_{key}_bc"] = _scalar(pf.shear_modulus_bias_corrected(key), "Pa", f"G (no support-edge bias to remove; {label})")
+    inf = pf.influence(key)
+    largest = {"units": "1"}
+    data[f"largest_index_{key}"] = ("largest", inf.index.astype(float), {**largest, "long_name": f"sample index of the k largest hairs ({label})"})
+    data[f"largest_height_{key}"] = ("largest", inf.height, {**largest, "long_name": f"height h/l_c of the k largest hairs ({label})"})
+    data[f"alpha_tilde_without_{key}"] = ("largest", inf.alpha_tilde_without, {**largest, "long_name": f"alpha~ fitted without that hair ({label})"})
+    data[f"relative_change_{key}"] = ("largest", inf.relative_change, {**largest, "long_name": f"alpha~ without that hair / alpha~ - 1 ({label})"})
+    data[f"contamination_posterior_{key}"] = ("sample", inf.posterior, {"units": "1", "long_name": f"posterior probability that the hair is contamination ({label})"})
+    data[f"flagged_{key}"] = ("sample", inf.flagged.astype(np.int8), {"units": "1", "long_name": f"1 where the contamination posterior exceeds 0.5 ({label})"})
+    return data, inf
 
-    truth: the generating parameters of a synthetic set (recorded as attributes and rows).
-    """
-    grid = np.linspace(1e-3, 1.2 * float(np.max(pf.y)), 400)
+
+def _robust_rows(name, pf: PatternFit, key, beta_note, inf):
+    """The summary-table rows of one robust fit."""
+    f, level, joint = pf.fits[key], pf.level, pf.method == "joint"
+    how = lambda fixed: "held fixed" if fixed else "estimated"  # noqa: E731
+    rows = [
+        _row(name, key, "alpha_tilde", f.alpha_tilde, f.ci_low, f.ci_high, "1", f"ML of the observed-height likelihood (Eq. 4 with measurement error and contamination), {level:g} Wilks profile likelihood; beta: {beta_note if key == 'eq3' else 'FEM surface'}; method: {METHOD_NOTES[pf.method]}"),
+        _row(name, key, "measurement_error", f.measurement_error, note=f"sigma_m, {how(f.measurement_error_fixed)}" + ("" if f.measurement_error_fixed else f" on [{f.error_floor:g}, {stats.ERROR_CAP:g}]")),
+        _row(name, key, "contamination", f.contamination, note=f"w, {how(f.contamination_fixed)}"),
+        _row(name, key, "n_flagged", float(np.sum(inf.flagged)), note="hairs with contamination posterior > 0.5"),
+    ]
+    for j, (h, a, c) in enumerate(zip(inf.height, inf.alpha_tilde_without, inf.relative_change)):
+        rows.append(_row(name, key, f"alpha_tilde_without_largest_{j + 1}", a, note=f"h/l_c = {h:.5g}; relative change {c:+.4f}"))
+    if joint:
+        wald = f"joint with the hairs, {f.n_drops} drops; 95% Wald (observed information)"
+        rows.append(_row(name, key, "mu_joint", f.mu, f.mu - 1.96 * f.mu_se, f.mu + 1.96 * f.mu_se, note=wald))
+        rows.append(_row(name, key, "sigma_joint", f.sigma, f.sigma - 1.96 * f.sigma_se, f.sigma + 1.96 * f.sigma_se, note=wald))
+    if key == "eq3":
+        rows.append(_row(name, key, "beta", pf.beta, note=beta_note))
+        rows.append(_row(name, key, "beta_alpha_tilde", pf.beta * f.alpha_tilde, pf.beta * f.ci_low, pf.beta * f.ci_high, note="the identified product"))
+    G = pf.shear_modulus(key)
+    if G is not None:
+        rows.append(_row(name, key, "G", *G, "Pa", f"method: {pf.method}"))
+    rows.append(_row(name, key, "loglik", f.loglik, note="drops + hairs" if joint else "hairs"))
+    rows.append(_row(name, key, "aic", f.aic, note=f"k = {f.k}"))
+    return rows
+
+
+def _model_tables(name, pf: PatternFit, beta_note, grid, suffix):
+    """(variables, rows) of one model's fits; variable names get `suffix` after the transform key."""
     data, rows = {}, []
     for key in pf.fits:
-        data.update(_fit_variables(pf, key, grid))
-        rows += _fit_rows(name, pf, key, beta_note)
+        if pf.model == "robust":
+            d, inf = _robust_variables(pf, key, grid)
+            r = _robust_rows(name, pf, key, beta_note, inf)
+        else:
+            d, r = _fit_variables(pf, key, grid), _fit_rows(name, pf, key, beta_note)
+        data.update({v.replace(f"_{key}", f"_{key}{suffix}", 1): value for v, value in d.items()})
+        rows += r
     if "fem" in pf.fits:
         d = pf.fits["fem"].aic - pf.fits["eq3"].aic
-        data["delta_aic_fem_minus_eq3"] = _scalar(d, "1", "AIC(FEM surface) - AIC(Eq. 3); negative favours the FEM transform")
+        data[f"delta_aic_fem_minus_eq3{suffix}"] = _scalar(d, "1", f"AIC(FEM surface) - AIC(Eq. 3), {pf.model} model; negative favours the FEM transform")
         rows.append(_row(name, "compare", "delta_aic_fem_minus_eq3", d, note="negative favours the FEM transform"))
+    return data, [dict(r, model=pf.model) for r in rows]
+
+
+def pattern_tables(name, pf: PatternFit, beta_note, truth=None, compare=()):
+    """One pattern's fits as the fit_G dataset and summary-table rows: (dataset, rows).
+
+    pf: the fits of the chosen model (its variables carry the plain names, alpha_tilde_eq3, G_eq3, ...);
+    compare: fits of the same pattern with other models, side by side (variables alpha_tilde_eq3_<model>, ...).
+    Every row has a `model` column. truth: the generating parameters of a synthetic set (attributes and rows).
+    """
+    grid = np.linspace(1e-3, 1.2 * float(np.max(pf.y)), 400)
+    data, rows = _model_tables(name, pf, beta_note, grid, "")
+    for other in compare:
+        d, r = _model_tables(name, other, beta_note, grid, f"_{other.model}")
+        data.update(d)
+        rows += r
     data["h_over_lc"] = ("sample", pf.y, {"units": "1", "long_name": "hair height h/l_c (data)"})
-    attrs = {"fit_method": pf.method, "fit_method_note": METHOD_NOTES[pf.method], "n_drops": pf.n_drops, "dataset": name,
+    attrs = {"model": pf.model, "models_compared": " ".join(o.model for o in compare), **_model_attrs(pf),
+             "fit_method": pf.method, "fit_method_note": METHOD_NOTES[pf.method], "n_drops": pf.n_drops, "dataset": name,
              "beta": pf.beta, "beta_source": beta_note, "mu": pf.mu, "sigma": pf.sigma, "cut_h0_over_lc": "none" if pf.cut is None else pf.cut,
              "lc_m": pf.lc_m, "g_eff_m_per_s2": "none" if pf.g_eff_m_per_s2 is None else pf.g_eff_m_per_s2}
     if truth:
         attrs.update({f"true_{k}": v for k, v in truth.items()})
         attrs["synthetic"] = "true"
         for k, v in truth.items():
-            rows.append(_row(name, "truth", k, v, note="synthetic: the value the set was drawn with"))
+            rows.append(dict(_row(name, "truth", k, v, note="synthetic: the value the set was drawn with"), model=""))
     coords = {
         "y_over_lc": ("y_over_lc", grid, {"units": "1", "long_name": "hair height h/l_c (density grid)"}),
         "sample": ("sample", np.arange(len(pf.y)), {"units": "1", "long_name": "sample index"}),
     }
     return xr.Dataset(data, coords=coords, attrs=attrs), rows
+
+
+def _model_attrs(pf: PatternFit):
+    """The robust model's settings as dataset attributes (measurement error and contamination: value or 'estimated')."""
+    if pf.model != "robust":
+        return {}
+    f = pf.fits["eq3"]
+    return {"measurement_error": f"{f.measurement_error:g}" if f.measurement_error_fixed else f"estimated on [{f.error_floor:g}, {stats.ERROR_CAP:g}]",
+            "contamination": f"{f.contamination:g}" if f.contamination_fixed else f"estimated on [0, {stats.CONTAMINATION_CAP:g}]"}
