@@ -88,6 +88,12 @@ fit:
   fem_extrapolate: none           # beyond the FEM's converged alpha: none (no fit) or eq3 (continue with Eq. 3)
   ci_level: 0.95
   alpha_tilde_bounds: [0.001, 60.0]
+  model: robust                   # robust: the likelihood of the observed heights (Eq. 4 with a measurement
+                                  # error and a contamination, docs/physics.md#observed-heights); exact: Eq. 4
+                                  # as the paper has it. Both are fitted; this one carries the plain names.
+  measurement_error: null         # relative measurement error sigma_m (log-sd): null = estimated, or a number
+  measurement_error_floor: 0.03   # smallest sigma_m when it is estimated
+  contamination: 0.01             # contamination weight w, held fixed (null = estimated on [0, 0.2])
 
 # Users' own height measurements, one CSV each (see data/README.md). Example entry:
 #   - name: my_hairs              # used in results/fits/G_<name>.nc; must not start with synthetic_

@@ -1,5 +1,8 @@
 """Rule fit_G: alpha~ and G of one stretched pattern by maximum likelihood (Eq. 4), Eq. 3 and FEM surface.
 
+fit.model (robust | exact) chooses the model whose variables carry the plain names (alpha_tilde_eq3, G_eq3, ...);
+the other model is fitted too and recorded beside it (alpha_tilde_eq3_<model>, ...; rows with their `model`).
+
 Joint fit of alpha~, mu, sigma with the initial drops when fit.initial (or the measurement's initial) is a
 data set; mu, sigma fixed at the paper's values when it is 'paper'. The output's attribute fit_method says which.
 """
@@ -8,7 +11,7 @@ import pandas as pd
 
 from rtgel import stats
 from rtgel.datasets import atomic_path, read_dataset, write_dataset
-from rtgel.fits import fit_pattern, pattern_tables, process_numbers, select_beta
+from rtgel.fits import MODELS, fit_pattern, pattern_tables, process_numbers, select_beta
 from rtgel.measurements import read_heights
 
 p = snakemake.params
@@ -28,11 +31,13 @@ else:
     drops = None
 beta, note = select_beta(read_dataset(snakemake.input.beta), cfg["beta_source"], cfg["beta_value"])
 fem = read_dataset(snakemake.input.fem[0]) if snakemake.input.fem else None
-fit = fit_pattern(
-    y, beta, lc, g, rho, mu=mu, sigma=sigma, drops=drops, cut=cut, fem=fem, fem_extrapolate=cfg["fem_extrapolate"],
-    level=cfg["ci_level"], bounds=cfg["alpha_tilde_bounds"],
+options = dict(
+    mu=mu, sigma=sigma, drops=drops, cut=cut, fem=fem, fem_extrapolate=cfg["fem_extrapolate"], level=cfg["ci_level"],
+    bounds=cfg["alpha_tilde_bounds"], measurement_error=cfg["measurement_error"], contamination=cfg["contamination"],
+    error_floor=cfg["measurement_error_floor"],
 )
-ds, rows = pattern_tables(name, fit, note, truth=dict(p.truth))
+fit, *others = (fit_pattern(y, beta, lc, g, rho, model=m, **options) for m in [cfg["model"]] + [m for m in MODELS if m != cfg["model"]])
+ds, rows = pattern_tables(name, fit, note, truth=dict(p.truth), compare=others)
 write_dataset(ds, snakemake.output.nc, rule="fit_G", params={"dataset": name, "experiment": dict(p.experiment), **cfg})
 with atomic_path(snakemake.output.csv) as tmp:
     pd.DataFrame(rows).to_csv(tmp, index=False, float_format="%.8g")

@@ -8,6 +8,11 @@ With `--drops DROPS.csv` (the initial pattern's drop heights, column h0_over_lc 
 are fitted jointly with alpha~ to the drops and the hairs, and the alpha~ interval is the profile-likelihood
 one (mu, sigma re-maximised at each alpha~), so it carries their uncertainty. Without it, mu and sigma are
 held fixed at --mu, --sigma (the paper's values by default) and taken as exact.
+
+--model robust (the default) fits the likelihood of the observed heights: Eq. 4 with a relative measurement
+error sigma_m (--measurement-error; estimated when not given) and a contamination of weight w
+(--contamination), so that one long or torn hair cannot set the estimate (docs/physics.md, "Observed
+heights"); --model exact fits Eq. 4 as the paper has it.
 """
 
 from __future__ import annotations
@@ -17,7 +22,7 @@ import json
 import math
 
 from .. import model, params, stats
-from ..fits import PatternFit, fit_pattern, one_sided_note
+from ..fits import MODELS, PatternFit, fit_pattern, one_sided_note
 from ..measurements import read_heights
 
 # Paper defaults: VPS-8 on the R = 63.6 mm cylinder at Omega1 = 400 rpm (Materials and Methods, Fig. 4).
@@ -53,8 +58,24 @@ def register(subparsers):
     m.add_argument("--cut", type=float, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
     m.add_argument("--no-cut", action="store_true", help="no cut (the paper's plain Eq. 4)")
     m.add_argument("--level", type=float, default=0.95, help="confidence level of the intervals")
+    m.add_argument("--model", choices=MODELS, default="robust",
+                   help="robust: Eq. 4 with measurement error and contamination (regular); exact: Eq. 4 as in the paper")
+    m.add_argument("--measurement-error", type=_fraction(stats.ERROR_CAP, "--measurement-error"), default=None,
+                   help="relative measurement error sigma_m held fixed (robust model; default: estimated)")
+    m.add_argument("--contamination", type=_fraction(stats.CONTAMINATION_CAP, "--contamination", zero=True), default=stats.DEFAULT_CONTAMINATION,
+                   help="contamination weight w held fixed (robust model)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run)
+
+
+def _fraction(cap, name, zero=False):
+    """argparse type: a finite number in (0, cap] (or [0, cap) with zero)."""
+    def parse(text):
+        v = float(text)
+        if not (math.isfinite(v) and (v >= 0 if zero else v > 0) and (v < cap if zero else v <= cap)):
+            raise argparse.ArgumentTypeError(f"{name} must lie in {'[0' if zero else '(0'}, {cap:g}{')' if zero else ']'}, got {text}")
+        return v
+    return parse
 
 
 def _process(args):
@@ -76,19 +97,22 @@ def fit_hairs(args) -> PatternFit:
     lc, g = _process(args)
     y = read_heights(args.file, column=args.column, unit=args.unit, lc_m=lc)
     cut = None if args.no_cut else args.cut
+    model = dict(model=args.model, measurement_error=args.measurement_error, contamination=args.contamination)
     if args.drops is not None:
         if args.mu is not None or args.sigma is not None:
             raise ValueError("pass either --drops (mu, sigma fitted jointly) or --mu/--sigma (held fixed), not both")
         drops = read_heights(args.drops, column=args.drops_column, unit=args.drops_unit, lc_m=lc)
-        return fit_pattern(y, args.beta, lc, g, args.rho, drops=drops, cut=cut, level=args.level)
+        return fit_pattern(y, args.beta, lc, g, args.rho, drops=drops, cut=cut, level=args.level, **model)
     mu = stats.PAPER_MU if args.mu is None else args.mu
     sigma = stats.PAPER_SIGMA if args.sigma is None else args.sigma
-    return fit_pattern(y, args.beta, lc, g, args.rho, mu=mu, sigma=sigma, cut=cut, level=args.level)
+    return fit_pattern(y, args.beta, lc, g, args.rho, mu=mu, sigma=sigma, cut=cut, level=args.level, **model)
 
 
 def _summary(args, pf: PatternFit) -> dict:
-    """The numbers of the Eq. 3 fit, by name (the --json output)."""
+    """The numbers of the Eq. 3 fit, by name (the --json output). The robust model has no support edge and
+    no KS test: those entries are NaN (null) for it."""
     fit = pf.fits["eq3"]
+    exact_only = lambda name: getattr(fit, name, float("nan"))  # noqa: E731
     out = {
         "file": args.file,
         "n": fit.n,
@@ -112,10 +136,14 @@ def _summary(args, pf: PatternFit) -> dict:
         "ci_low_at_support_edge": fit.ci_low_at_edge,
         "estimate_at_support_edge": fit.mle_at_edge,
         "interval_one_sided": fit.interval_one_sided,
-        "alpha_tilde_min": fit.alpha_tilde_min,
+        "alpha_tilde_min": exact_only("alpha_tilde_min"),
         "loglik": fit.loglik,
-        "ks_statistic": fit.ks_statistic,
-        "ks_pvalue": fit.ks_pvalue,
+        "ks_statistic": exact_only("ks_statistic"),
+        "ks_pvalue": exact_only("ks_pvalue"),
+        "model": pf.model,
+        "measurement_error": getattr(fit, "measurement_error", None),
+        "contamination": getattr(fit, "contamination", None),
+        "measurement_error_fixed": getattr(fit, "measurement_error_fixed", None),
     }
     G = pf.shear_modulus("eq3")
     if G is not None:
@@ -139,9 +167,10 @@ def _table(r, fit) -> str:
             rows.append(("G (Pa)", f"{r['G_Pa']:.4g}", f"[{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}] " + one_sided_note(fit, "G_interval")))
         else:
             rows.append(("G (Pa)", f"{r['G_Pa']:.4g}", f"[{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}]"))
-    rows += [("alpha~ bias-corrected", f"{r['alpha_tilde_bias_corrected']:.4g}", "")]
-    if "G_Pa" in r:
-        rows.append(("G bias-corrected (Pa)", f"{r['G_bias_corrected_Pa']:.4g}", ""))
+    if r["model"] == "exact":  # the robust estimate has no support-edge bias to remove
+        rows += [("alpha~ bias-corrected", f"{r['alpha_tilde_bias_corrected']:.4g}", "")]
+        if "G_Pa" in r:
+            rows.append(("G bias-corrected (Pa)", f"{r['G_bias_corrected_Pa']:.4g}", ""))
     rows.append(("beta alpha~", f"{r['beta_alpha_tilde']:.4g}", ""))
     if r["method"] == "joint":
         rows.append(("mu (joint)", f"{r['mu']:.4g}", f"+- {r['mu_se']:.2g} (se)"))
@@ -158,8 +187,13 @@ def _table(r, fit) -> str:
             lines.append("  ".join("-" * x for x in w))
     if one_sided:
         lines.append(one_sided_note(fit, "explanation"))
-    lines.append(f"KS statistic {r['ks_statistic']:.3g} (p = {r['ks_pvalue']:.3g}, optimistic: parameters fitted); log-likelihood {r['loglik']:.6g}"
-                 + (" (drops + hairs)" if r["method"] == "joint" else ""))
+    joint = " (drops + hairs)" if r["method"] == "joint" else ""
+    if r["model"] == "robust":
+        how = "held fixed" if r["measurement_error_fixed"] else "estimated"
+        lines.append(f"robust model: measurement error sigma_m = {r['measurement_error']:.3g} ({how}), contamination w = {r['contamination']:.3g}; "
+                     f"log-likelihood {r['loglik']:.6g}{joint}")
+    else:
+        lines.append(f"KS statistic {r['ks_statistic']:.3g} (p = {r['ks_pvalue']:.3g}, optimistic: parameters fitted); log-likelihood {r['loglik']:.6g}{joint}")
     if "G_Pa" not in r:
         lines.append("G needs the acceleration jump: pass --omega2 or --g-eff")
     return "\n".join(lines)

@@ -58,7 +58,8 @@ rule fit_beta:
 
 # alpha~ and G of one pattern. With a drop set as its initial set (not 'paper'), alpha~ is fitted jointly with
 # mu, sigma on those drops and the hairs (profile-likelihood interval); with 'paper', mu, sigma are held fixed.
-# The dataset's attribute fit_method says which (joint | fixed).
+# The dataset's attribute fit_method says which (joint | fixed). Both hair-fit models are fitted; fit.model
+# (robust | exact, with fit.measurement_error, measurement_error_floor, contamination) says which carries the plain names.
 rule fit_G:
     input:
         heights=heights_input,

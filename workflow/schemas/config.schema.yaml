@@ -98,7 +98,8 @@ properties:
     type: object
     additionalProperties: false
     required: [initial, cut_at_stability_limit, beta_source, beta_value, beta_reference_h0, use_fem,
-               fem_alpha_range, fem_extrapolate, ci_level, alpha_tilde_bounds]
+               fem_alpha_range, fem_extrapolate, ci_level, alpha_tilde_bounds, model, measurement_error,
+               measurement_error_floor, contamination]
     properties:
       initial: {type: string, minLength: 1}
       cut_at_stability_limit: {type: boolean}
@@ -118,6 +119,18 @@ properties:
         minItems: 2
         maxItems: 2
         items: {$ref: "#/$defs/positive"}
+      model: {enum: [robust, exact], description: "hair-fit model carrying the plain names (docs/physics.md#observed-heights)"}
+      measurement_error:
+        description: relative measurement error sigma_m (log-sd); null = estimated on [measurement_error_floor, 0.3]
+        oneOf:
+          - {type: "null"}
+          - {type: number, exclusiveMinimum: 0, maximum: 0.3}
+      measurement_error_floor: {type: number, exclusiveMinimum: 0, maximum: 0.3}
+      contamination:
+        description: contamination weight w held fixed; null = estimated on [0, 0.2]
+        oneOf:
+          - {type: "null"}
+          - {type: number, minimum: 0, exclusiveMaximum: 0.2}
 
   measurements:
     type: array
