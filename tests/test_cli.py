@@ -23,7 +23,7 @@ def hairs(tmp_path):
 def test_json_matches_the_library_fit(hairs, capsys):
     """Reference: rtgel.stats.fit_alpha_tilde on the same heights, and G = rho g_eff l_c / alpha~ by hand."""
     p, y = hairs
-    assert main(["fit-hairs", str(p), "--omega2", "644.92", "--json"]) == 0
+    assert main(["fit-hairs", str(p), "--omega2", "644.92", "--model", "exact", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     f = stats.fit_alpha_tilde(y)
     assert out["alpha_tilde"] == pytest.approx(f.alpha_tilde, rel=1e-7)
@@ -40,7 +40,7 @@ def test_lc_and_g_eff_directly_and_h_mm(tmp_path, capsys):
     lc_mm, g = 0.4194, 250.0
     p = tmp_path / "mm.csv"
     p.write_text("h_mm\n" + "\n".join(f"{v * lc_mm:.12g}" for v in y) + "\n")
-    main(["fit-hairs", str(p), "--lc-mm", str(lc_mm), "--g-eff", str(g), "--json"])
+    main(["fit-hairs", str(p), "--lc-mm", str(lc_mm), "--g-eff", str(g), "--model", "exact", "--json"])
     out = json.loads(capsys.readouterr().out)
     f = stats.fit_alpha_tilde(y)
     assert out["alpha_tilde"] == pytest.approx(f.alpha_tilde, rel=1e-8)

@@ -158,7 +158,7 @@ def test_g_interval_is_one_sided_when_the_estimate_is_the_support_edge():
     assert f.mle_at_edge and f.ci_low_at_edge and f.interval_one_sided
     assert hi == pytest.approx(G, rel=1e-8) and f.alpha_tilde_min == pytest.approx(f.ci_low)
     exp = {"gamma_N_per_m": 0.021, "rho_kg_per_m3": 1070.0, "R_m": 0.0636, "omega1_rpm": 400.0, "omega2_rpm": 700.0}
-    ds, rows = hair_fits("p", y, 0.29, "configured value", 0.05, 0.36, stats.DEFAULT_CUT, exp, drops=sets["synthetic_initial"][0])
+    ds, rows = hair_fits("p", y, 0.29, "configured value", 0.05, 0.36, stats.DEFAULT_CUT, exp, drops=sets["synthetic_initial"][0], model="exact")
     g_row = next(r for r in rows if r["quantity"] == "G")
     assert "one-sided" in g_row["note"] and float(ds["alpha_tilde_eq3_at_edge"]) == 1.0
     # a pattern whose estimate is interior: two-sided, G strictly inside
@@ -181,13 +181,13 @@ def test_hair_fits_records_the_method_and_keeps_the_variables():
     exp = {"gamma_N_per_m": 0.021, "rho_kg_per_m3": 1070.0, "R_m": 0.0636, "omega1_rpm": 400.0, "omega2_rpm": 700.0}
     old = {"alpha_tilde_eq3", "alpha_tilde_eq3_low", "alpha_tilde_eq3_high", "alpha_tilde_eq3_bc", "loglik_eq3", "aic_eq3",
            "ks_eq3", "pdf_eq3", "G_eq3", "G_eq3_low", "G_eq3_high", "h_over_lc"}
-    dj, rj = hair_fits("p", y, 0.29, "v", 0.05, 0.36, stats.DEFAULT_CUT, exp, drops=x)
-    df, rf = hair_fits("p", y, 0.29, "v", 0.05, 0.36, stats.DEFAULT_CUT, exp)
+    dj, rj = hair_fits("p", y, 0.29, "v", 0.05, 0.36, stats.DEFAULT_CUT, exp, drops=x, model="exact")
+    df, rf = hair_fits("p", y, 0.29, "v", 0.05, 0.36, stats.DEFAULT_CUT, exp, model="exact")
     assert old <= set(dj.data_vars) and old <= set(df.data_vars)
     assert dj.attrs["fit_method"] == "joint" and df.attrs["fit_method"] == "fixed" and dj.attrs["n_drops"] == x.size
     assert float(df["mu_eq3"]) == 0.05 and float(dj["mu_eq3"]) != 0.05 and "mu_eq3_se" in dj
     assert {"mu_joint", "sigma_joint"} <= {r["quantity"] for r in rj}
-    assert set(rf[0]) == {"dataset", "fit", "quantity", "value", "low", "high", "unit", "note"}
+    assert set(rf[0]) == {"dataset", "fit", "quantity", "value", "low", "high", "unit", "note", "model"}
 
 
 def test_cli_drops_option_runs_the_joint_fit(tmp_path, capsys):
@@ -197,7 +197,7 @@ def test_cli_drops_option_runs_the_joint_fit(tmp_path, capsys):
     pd_, ph = tmp_path / "drops.csv", tmp_path / "hairs.csv"
     write_heights(pd_, x, ["example, synthetic"], column="h0_over_lc")
     write_heights(ph, y, ["example, synthetic"])
-    assert main(["fit-hairs", str(ph), "--drops", str(pd_), "--omega2", "700", "--json"]) == 0
+    assert main(["fit-hairs", str(ph), "--drops", str(pd_), "--omega2", "700", "--model", "exact", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     f = stats.fit_alpha_tilde_joint(y, x)
     assert out["method"] == "joint" and out["n_drops"] == 754
@@ -230,8 +230,8 @@ def test_fit_pattern_is_the_one_path_of_the_cli_and_the_dataset(tmp_path, capsys
     lc = float(params.capillary_length(0.021, 1070.0, 0.0636, 400.0))
     g = float(params.acceleration_jump(0.0636, 400.0, 700.0))
     y, x = read_heights(ph, lc_m=lc), read_heights(pd_, lc_m=lc)
-    pf = fit_pattern(y, 0.29, lc, g, 1070.0, drops=x)
-    assert main(["fit-hairs", str(ph), "--drops", str(pd_), "--omega2", "700", "--json"]) == 0
+    pf = fit_pattern(y, 0.29, lc, g, 1070.0, drops=x, model="exact")
+    assert main(["fit-hairs", str(ph), "--drops", str(pd_), "--omega2", "700", "--model", "exact", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     f = pf.fits["eq3"]
     assert (out["alpha_tilde"], out["alpha_tilde_low"], out["alpha_tilde_high"]) == (f.alpha_tilde, f.ci_low, f.ci_high)
@@ -254,6 +254,6 @@ def test_a_pattern_no_alpha_tilde_can_produce_is_a_failed_fit():
         assert np.isnan(f.alpha_tilde) and np.isnan(f.ci_low) and np.isnan(f.ci_high)
         assert f.loglik == -np.inf and f.aic == np.inf and f.method == method and f.alpha_tilde_min > 0.5
     assert ff.mu == 0.05 and np.isnan(fj.mu) and fj.n_drops == 754
-    pf = fit_pattern(y, 0.29, 4e-4, 500.0, 1070.0, bounds=(1e-3, 0.5))
+    pf = fit_pattern(y, 0.29, 4e-4, 500.0, 1070.0, bounds=(1e-3, 0.5), model="exact")
     assert all(np.isnan(pf.shear_modulus("eq3"))) and np.all(np.isnan(pf.density("eq3", [1.0, 2.0])))
     assert one_sided_note(pf.fits["eq3"]) == ""
