@@ -3,7 +3,9 @@
 Panel A: histogram of the drops with the fitted (truncated) log-normal LN(mu, sigma), dashed.
 Panels B, C, ...: one per stretched pattern, histogram of h/l_c, the initial fit dashed and the
 fitted model of Eq. 4 (Eq. 3 transform) solid, annotated with the fitted G (and its interval) and
-alpha~.
+alpha~. With the robust model (the dataset's attribute model; docs/physics.md, "Observed heights") the curve
+is the fitted density of the observed heights, and the hairs its contamination component claims (variable
+flagged_eq3: posterior > 0.5) are marked by red ticks under the histogram.
 
 Rule figure_hairs, config key plotting.hairs. Reads the fit datasets only (rules fit_initial and
 fit_G, rtgel.fits: results/fits/initial_<set>.nc, G_<set>.nc).
@@ -35,18 +37,22 @@ def _initial_text(initial: xr.Dataset) -> str:
 def _fit_text(ds: xr.Dataset) -> str:
     G, lo, hi = (float(ds[k]) for k in ("G_eq3", "G_eq3_low", "G_eq3_high"))
     a = float(ds["alpha_tilde_eq3"])
-    return "\n".join(
-        [
-            rf"$G = {G:.1f}$ Pa",
-            rf"CI [{lo:.1f}, {hi:.1f}] Pa",
-            rf"$\tilde\alpha = {a:.2f}$",
-            f"n = {ds.sizes['sample']}",
-        ]
-    )
+    lines = [rf"$G = {G:.1f}$ Pa", rf"CI [{lo:.1f}, {hi:.1f}] Pa", rf"$\tilde\alpha = {a:.2f}$", f"n = {ds.sizes['sample']}"]
+    if "flagged_eq3" in ds:
+        lines.append(rf"$\sigma_m = {float(ds['measurement_error_eq3']):.3f}$, {int(ds['flagged_eq3'].sum())} flagged")
+    return "\n".join(lines)
+
+
+def flagged_heights(ds: xr.Dataset) -> np.ndarray:
+    """Heights h/l_c of the hairs the robust fit's contamination claims (none for the exact model)."""
+    if "flagged_eq3" not in ds:
+        return np.array([])
+    return np.asarray(ds["h_over_lc"].values, float)[np.asarray(ds["flagged_eq3"].values) == 1]
 
 
 def figure_data(initial: xr.Dataset, hairs: list[xr.Dataset], plotting: dict) -> FigureData:
-    """Every curve drawn, as a long table: panel, dataset, curve (histogram/lognormal/model), x, y.
+    """Every curve drawn, as a long table: panel, dataset, curve (histogram/lognormal/model/flagged: the flagged
+    hairs' heights at y = 0), x, y.
     Drawn: panels, one (title, annotation) per panel A, B, ..."""
     rows = []
 
@@ -66,6 +72,8 @@ def figure_data(initial: xr.Dataset, hairs: list[xr.Dataset], plotting: dict) ->
         grid = np.linspace(1e-3, upper, plotting["n_curve_points"])
         add(letter, name, "lognormal", grid, fit_initial_density(ds, grid))
         add(letter, name, "model", ds["y_over_lc"].values, ds["pdf_eq3"].values)
+        flagged = flagged_heights(ds)
+        add(letter, name, "flagged", flagged, np.zeros(flagged.size))
         panels.append((dataset_label(ds), _fit_text(ds)))
     return FigureData(pd.concat(rows, ignore_index=True), {"panels": panels})
 
@@ -82,10 +90,13 @@ def _draw_panel(ax, t: pd.DataFrame, letter: str, title: str, text: str) -> None
     else:
         m = t[t.curve == "model"]
         ax.plot(m.x, m.y, color="C3", lw=1.3, label="model (Eq. 4)")
+        f = t[t.curve == "flagged"]
+        if len(f):
+            ax.plot(f.x, f.y, ls="none", marker="|", ms=9, mew=1.2, color="red", clip_on=False, label="flagged hair (contamination posterior > 0.5)")
         ax.set_xlabel(r"$h/\ell_c$")
     ax.text(0.97, 0.95, text, transform=ax.transAxes, ha="right", va="top", fontsize=7, linespacing=1.3)
     ax.set_title(title, fontsize=7, loc="right")
-    ax.set_xlim(0.0, float(h.x.max() + w))
+    ax.set_xlim(0.0, max(float(h.x.max() + w), float(t.x[t.curve == "flagged"].max() + w) if (t.curve == "flagged").any() else 0.0))
     ax.set_ylim(0.0, None)
     ax.set_ylabel("probability density")
     style.panel_label(ax, letter)
@@ -105,6 +116,9 @@ def plot(data: FigureData, plotting: dict):
             continue
         letter = LETTERS[k]
         _draw_panel(ax, table[table.panel == letter], letter, *panels[k])
-    handles, labels = axes[1 if n > 1 else 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside upper center", ncols=3, frameon=False)
+    legend = {}  # every label once, from whichever panel draws it (the flagged ticks may be in one panel only)
+    for ax in axes[:n]:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            legend.setdefault(label, handle)
+    fig.legend(list(legend.values()), list(legend), loc="outside upper center", ncols=3, frameon=False)
     return fig
