@@ -5,6 +5,11 @@ Statistics: rtgel.stats (Eq. 4); these functions add the bookkeeping (which beta
 the process parameters) and lay the numbers out as xarray datasets with units and long names, and as
 rows of the summary table (dataset, fit, quantity, value, low, high, unit, note). One pattern of hairs
 is fitted by ``fit_pattern`` only: the fit_G rule (``pattern_tables``) and `fit-hairs` read its result.
+Two hair models: 'robust' (the default; the observed-height likelihood of rtgel.stats.robust_fits) and
+'exact' (Eq. 4 as the paper has it); ``pattern_tables`` lays out one of them with the other beside it.
+
+The module is over 400 lines because the layout of every fit dataset lives here, both hair models'
+variables and rows beside each other, so that their names and wording stay in step.
 """
 
 from __future__ import annotations
