@@ -267,6 +267,9 @@ def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=st
     """
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    for name, value in (("measurement_error", measurement_error), ("contamination", contamination), ("error_floor", error_floor)):
+        if value is not None and not np.isfinite(value):
+            raise ValueError(f"{name} must be finite or None, got {value}")
     method = "fixed" if drops is None else "joint"
 
     def fit(transform):

@@ -271,3 +271,49 @@ def test_cli_defaults_to_the_robust_model_and_keeps_the_json_keys(tmp_path, caps
     with pytest.raises(SystemExit):
         main(["fit-hairs", str(p), "--measurement-error", "nan"])
     assert "measurement-error" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "edit, ok",
+    [
+        ({}, True),
+        ({"measurement_error": 0.05, "contamination": None, "model": "exact"}, True),
+        ({"model": "huber"}, False),
+        ({"measurement_error": float("inf")}, False),
+        ({"measurement_error": 0.5}, False),
+        ({"measurement_error_floor": 0.0}, False),
+        ({"contamination": 0.2}, False),
+        ({"contamination": -0.01}, False),
+    ],
+)
+def test_schema_takes_the_robust_settings_finite_and_in_range(edit, ok):
+    """Against workflow/schemas/config.schema.yaml: fit.model is robust or exact, fit.measurement_error null or a finite
+    number in (0, 0.3], the floor in (0, 0.3], fit.contamination null or in [0, 0.2)."""
+    import jsonschema
+    import yaml
+
+    from conftest import ROOT
+
+    schema = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cfg["fit"].update(edit)
+    fit_schema = dict(schema["properties"]["fit"], **{"$defs": schema["$defs"]})
+    valid = jsonschema.Draft202012Validator(fit_schema).is_valid(cfg["fit"])
+    assert valid == ok
+
+
+def test_non_finite_settings_are_refused_by_the_config_checks_and_fit_pattern():
+    """Against the contract that fit settings are finite: NaN passes JSON-schema ranges, so the config cross-checks and
+    fit_pattern refuse it, naming the key."""
+    import yaml
+
+    from conftest import ROOT
+    from rtgel.config import check_config
+    from rtgel.fits import fit_pattern
+
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cfg["fit"]["measurement_error"] = float("nan")
+    with pytest.raises(ValueError, match="fit.measurement_error"):
+        check_config(cfg)
+    with pytest.raises(ValueError, match="contamination"):
+        fit_pattern(_hairs(50, 17), 0.29, 4e-4, contamination=float("nan"))
