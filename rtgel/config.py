@@ -8,8 +8,6 @@ functions with the resolved config; everything here is plain Python, tested with
 
 from __future__ import annotations
 
-import math
-
 from .measurements import read_heights
 from .params import Experiment, omega2_for_alpha_tilde
 
@@ -187,6 +185,8 @@ def _check_fit(cfg):
         raise ValueError(f"config: fit.initial {cfg['fit']['initial']!r} is not a drop set ({sorted(known)})")
     if cfg["fit"]["beta_source"] == "fem" and not cfg["fit"]["use_fem"]:
         raise ValueError("config: fit.beta_source is fem but fit.use_fem is false")
+    import math
+
     for key in ("measurement_error", "measurement_error_floor", "contamination"):  # NaN passes the schema's ranges
         value = cfg["fit"].get(key)
         if value is not None and not math.isfinite(value):
