@@ -227,3 +227,9 @@ def _check_fit(cfg):
         raise ValueError(f"config: fit.initial {cfg['fit']['initial']!r} is not a drop set ({sorted(known)})")
     if cfg["fit"]["beta_source"] == "fem" and not cfg["fit"]["use_fem"]:
         raise ValueError("config: fit.beta_source is fem but fit.use_fem is false")
+    import math
+
+    for key in ("measurement_error", "measurement_error_floor", "contamination"):  # NaN passes the schema's ranges
+        value = cfg["fit"].get(key)
+        if value is not None and not math.isfinite(value):
+            raise ValueError(f"config: fit.{key} must be a finite number, got {value}")
