@@ -1,10 +1,14 @@
 """Datasets: NetCDF writing and reading with units, long names and provenance.
 
-Conventions (docs/design.md#conventions): CF-style `units` and `long_name` on every variable and coordinate; global
-attributes name the generating rule, a hash of the parameters it was given and the versions of the
-packages involved; no timestamps anywhere, so identical inputs give identical files. Files are
-written atomically: to a temporary name in the same folder, then renamed, so an interrupted job
-never leaves a file that looks complete.
+Conventions (docs/design.md#conventions): the files follow CF-1.8 (they pass `compliance-checker
+--test=cf:1.8` without high or medium findings, tests/test_cf.py). `units` (UDUNITS strings; "1" for
+dimensionless numbers, whose scale such as the capillary length l_c a `comment` names) and `long_name`
+on every variable and coordinate; the builder gives a global `title`; the writer adds `history`
+(the rule and the command that remakes the file), `source`, `references` (the paper), the generating
+rule, a hash of the parameters it was given and the versions of the packages involved. No timestamps
+anywhere, so identical inputs give identical files. Integers are stored as the 32-bit (or smaller)
+types CF-1.8 allows, coordinates without `_FillValue`. Files are written atomically: to a temporary
+name in the same folder, then renamed, so an interrupted job never leaves a file that looks complete.
 """
 
 from __future__ import annotations
@@ -55,13 +59,34 @@ def params_hash(params) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def provenance_attrs(rule: str, params=None) -> dict[str, str]:
-    """Global attributes recording what made a dataset: the rule, its parameters and the software."""
+#: The paper the workflow reproduces, the `references` of every dataset.
+REFERENCES = (
+    "Jambon-Puillet, Royer Piechaud & Brun, Elastic amplification of the Rayleigh-Taylor instability "
+    "in solidifying melts, PNAS 118(10), e2020701118 (2021), doi:10.1073/pnas.2020701118"
+)
+
+#: The CF version the files declare and pass.
+CONVENTIONS = "CF-1.8"
+
+
+def provenance_attrs(rule: str, params=None, path=None, source=None) -> dict[str, str]:
+    """Global attributes recording what made a dataset: the rule, its parameters and the software.
+
+    `history` names the rule and the command that remakes the file at `path` (no timestamp, so reruns
+    stay byte-identical); `source` is rtgel followed by what computed the numbers, if given.
+    """
+    target = f"snakemake {path}" if path is not None else "snakemake"
+    rtgel = f"rtgel {__version__}"
+    if source and source.startswith(rtgel):  # the source of a dataset read back and written again
+        source = source[len(rtgel) :].lstrip(": ")
     attrs = {
+        "history": f"{rtgel}, Snakemake rule {rule}: `{target}`",
+        "source": rtgel + (f": {source}" if source else ""),
+        "references": REFERENCES,
         "generating_rule": rule,
         "rtgel_version": __version__,
         "software_versions": json.dumps(package_versions(), sort_keys=True),
-        "Conventions": "CF-1.8",
+        "Conventions": CONVENTIONS,
     }
     if params is not None:
         attrs["parameters"] = json.dumps(_jsonable(params), sort_keys=True)
@@ -70,13 +95,15 @@ def provenance_attrs(rule: str, params=None) -> dict[str, str]:
 
 
 def check_metadata(ds: xr.Dataset) -> None:
-    """Raise ValueError if a variable or coordinate lacks `units` or `long_name`."""
+    """Raise ValueError if a variable or coordinate lacks `units` or `long_name`, or the dataset a `title`."""
     missing = [
         f"{name}: {attr}"
         for name in list(ds.data_vars) + list(ds.coords)
         for attr in ("units", "long_name")
         if attr not in ds[name].attrs
     ]
+    if not str(ds.attrs.get("title", "")).strip():
+        missing.append("global attribute title")
     if missing:
         raise ValueError("dataset variables without CF metadata: " + ", ".join(missing))
 
@@ -105,13 +132,39 @@ class _AtomicPath:
         return False
 
 
+#: Integer types CF-1.8 allows (section 2.2: byte, short, int); other integers are stored as int32.
+CF_INTEGERS = (np.dtype(np.int8), np.dtype(np.int16), np.dtype(np.int32))
+CF_INTEGER = np.dtype(np.int32)
+
+
+def cf_encoding(ds: xr.Dataset) -> dict[str, dict]:
+    """NetCDF encoding that keeps the values and meets CF-1.8: 64-bit and unsigned integers stored as
+    int32 (ValueError if a value does not fit), no `_FillValue` on coordinate variables (CF 2.5.1)."""
+    encoding = {}
+    info = np.iinfo(CF_INTEGER)
+    for name, var in ds.variables.items():
+        enc = {}
+        if np.issubdtype(var.dtype, np.integer) and var.dtype not in CF_INTEGERS:
+            if var.size and (var.values.min() < info.min or var.values.max() > info.max):
+                raise ValueError(f"{name}: integer values beyond int32, which CF-1.8 does not allow wider")
+            enc["dtype"] = CF_INTEGER
+        if name in ds.dims:
+            enc["_FillValue"] = None
+        if enc:
+            encoding[name] = enc
+    return encoding
+
+
 def write_dataset(ds: xr.Dataset, path, rule: str, params=None) -> None:
-    """Write `ds` to NetCDF atomically, after checking its metadata and adding provenance."""
+    """Write `ds` to NetCDF atomically, after checking its metadata and adding provenance.
+
+    The builder's `source` attribute (what computed the numbers, e.g. the FEM) follows "rtgel <version>: ".
+    """
     check_metadata(ds)
     ds = ds.copy()
-    ds.attrs.update(provenance_attrs(rule, params))
+    ds.attrs.update(provenance_attrs(rule, params, path, ds.attrs.get("source")))
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4")
+        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=cf_encoding(ds))
 
 
 def read_dataset(path) -> xr.Dataset:

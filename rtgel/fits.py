@@ -74,7 +74,8 @@ def initial_fit_dataset(name, x, fit: stats.LogNormalFit, uncut: stats.LogNormal
             "h0_over_lc": ("sample", np.asarray(x, float), {"units": "1", "long_name": "drop height h0/l_c"}),
         },
         coords={"sample": ("sample", np.arange(len(x)), {"units": "1", "long_name": "sample index"})},
-        attrs={"dataset": name, "n": fit.n, "cut_h0_over_lc": "none" if fit.cut is None else fit.cut},
+        attrs={"title": f"Log-normal fit of the initial drop heights of {name} (paper Fig. 4A)", "source": "maximum likelihood, log-normal cut at the stability limit (rtgel.stats)",
+               "dataset": name, "n": fit.n, "cut_h0_over_lc": "none" if fit.cut is None else fit.cut},
     )
     rows = [
         _row(name, "initial", "mu", fit.mu, fit.mu - 1.96 * fit.mu_se, fit.mu + 1.96 * fit.mu_se, "1", "truncated log-normal ML, 95% Wald"),
@@ -127,7 +128,8 @@ def beta_fits(shapes, mu, sigma, reference, fem=None, alpha_range=(0.0, 6.0)):
         rows.append(_row("fem", "beta", "beta_fem_minus_shapes", b_fem_ref - b_ref))
         for h, f in zip(h0f, fits):
             rows.append(_row("fem", "beta", f"beta_fem(h0/l_c={h:.4g})", f[0], note=f"rms {f[1]:.3g}, {f[2]} points"))
-    ds = xr.Dataset(data, coords=coords, attrs={"reference_drop": reference, "alpha_range": list(map(float, alpha_range))})
+    ds = xr.Dataset(data, coords=coords, attrs={"title": "beta of Eq. 2 from the drop shapes and from the FEM stretch curves", "source": "centroids of the drop shapes; least squares of Eq. 3 to the FEM lambda(alpha)",
+                                                "reference_drop": reference, "alpha_range": list(map(float, alpha_range))})
     return ds, rows
 
 
@@ -338,7 +340,8 @@ def pattern_tables(name, pf: PatternFit, beta_note, truth=None):
         data["delta_aic_fem_minus_eq3"] = _scalar(d, "1", "AIC(FEM surface) - AIC(Eq. 3); negative favours the FEM transform")
         rows.append(_row(name, "compare", "delta_aic_fem_minus_eq3", d, note="negative favours the FEM transform"))
     data["h_over_lc"] = ("sample", pf.y, {"units": "1", "long_name": "hair height h/l_c (data)"})
-    attrs = {"fit_method": pf.method, "fit_method_note": METHOD_NOTES[pf.method], "n_drops": pf.n_drops, "dataset": name,
+    attrs = {"title": f"Elastic modulus G from the hair heights of {name} (paper Eqs. 3-4, Fig. 4)", "source": "maximum likelihood of the hair-height distribution (rtgel.stats)",
+             "fit_method": pf.method, "fit_method_note": METHOD_NOTES[pf.method], "n_drops": pf.n_drops, "dataset": name,
              "beta": pf.beta, "beta_source": beta_note, "mu": pf.mu, "sigma": pf.sigma, "cut_h0_over_lc": "none" if pf.cut is None else pf.cut,
              "lc_m": pf.lc_m, "g_eff_m_per_s2": "none" if pf.g_eff_m_per_s2 is None else pf.g_eff_m_per_s2}
     if truth:

@@ -267,24 +267,24 @@ def family_dataset(drops, limit: StabilityLimit | None = None):
     n = len(drops[0].s)
     if any(len(d.s) != n for d in drops):
         raise ValueError("all profiles of a family must have the same number of points")
-    L = "l_c"
+    L = "the capillary length l_c"
 
     def scalar(attr, units, long_name):
-        return ("h0_over_lc", np.array([getattr(d, attr) for d in drops]), {"units": units, "long_name": long_name})
+        return ("h0_over_lc", np.array([getattr(d, attr) for d in drops]), {"units": "1", "long_name": long_name, **({"comment": f"in units of {units}"} if units != "1" else {})})
 
     def profile(attr, long_name):
-        return (("h0_over_lc", "point"), np.stack([getattr(d, attr) for d in drops]), {"units": L, "long_name": long_name})
+        return (("h0_over_lc", "point"), np.stack([getattr(d, attr) for d in drops]), {"units": "1", "comment": f"in units of {L}", "long_name": long_name})
 
     ds = xr.Dataset(
         {
             "s": profile("s", "arc length of the profile from the tip"),
             "r": profile("r", "radial coordinate of the profile"),
             "z": profile("z", "height of the profile above the film surface"),
-            "volume": scalar("volume", "l_c3", "drop volume below the film plane"),
+            "volume": scalar("volume", "l_c^3", "drop volume below the film plane"),
             "r_foot": scalar("r_foot", L, "foot radius, where the tangent is horizontal again"),
             "z_centroid": scalar("z_centroid", L, "centroid height of the drop above the film"),
             "beta": scalar("beta", "1", "beta = z_c / h0 (paper Eq. 2)"),
-            "kappa0": scalar("kappa0", "1/l_c", "Laplace pressure at the tip, 2/b, in gamma/l_c"),
+            "kappa0": scalar("kappa0", "gamma/l_c", "Laplace pressure at the tip, 2/b, in gamma/l_c"),
             "apex_curvature": scalar("apex_curvature", "1/l_c", "curvature 1/b of the profile at the tip"),
             "arc_length": scalar("arc_length", L, "arc length from tip to foot"),
         },
@@ -292,7 +292,8 @@ def family_dataset(drops, limit: StabilityLimit | None = None):
             "h0_over_lc": ("h0_over_lc", np.array([d.h0 for d in drops]), {"units": "1", "long_name": "drop height h0 / l_c"}),
             "point": ("point", np.arange(n), {"units": "1", "long_name": "profile point, tip (0) to foot"}),
         },
-        attrs={"beta_definition": BETA_DEFINITION, "length_unit": "capillary length l_c"},
+        attrs={"title": "Family of pendant seed drops on the film (paper Eq. 5)", "source": "Young-Laplace pendant-drop equations integrated from the apex (scipy DOP853)",
+               "beta_definition": BETA_DEFINITION, "length_unit": "capillary length l_c"},
     )
     if limit is not None:
         ds.attrs.update(

@@ -58,6 +58,7 @@ ds = xr.Dataset(
         "R": ("R", radii, {"units": "m", "long_name": "cylinder radius"}),
         "omega1": ("omega1", omega1, {"units": "rpm", "long_name": "rotation speed of the instability step"}),
     },
-    attrs={"viscosity_Pa_s": eta, "coating_thickness_m": delta0},
+    attrs={"title": "Capillary length, fastest wavelength and growth time of the thin-film Rayleigh-Taylor instability (paper Fig. S2)",
+           "source": "linear stability of a thin viscous coating (rtgel.instability)", "viscosity_Pa_s": eta, "coating_thickness_m": delta0},
 )
 write_dataset(ds, snakemake.output.sweep, rule="instability", params=dict(p.instability, melts=p.melts, cylinders_R_m=list(radii)))

@@ -16,7 +16,7 @@ for path in snakemake.output.csv:
     column = "h0_over_lc" if meta["kind"] == "drops" else "h_over_lc"
     write_heights(path, h, [SYNTHETIC_NOTE, f"dataset: {name}"] + [f"{k}: {v}" for k, v in meta.items()], column=column)
     groups[name] = heights_dataset(h, meta, name)
-ds = xr.Dataset(attrs={"synthetic": "true", "note": SYNTHETIC_NOTE, "datasets": ", ".join(groups)})
+ds = xr.Dataset(attrs={"title": "Synthetic drop and hair height sets drawn with the paper's parameters", "source": "random draws from the model distributions (rtgel.stats)", "synthetic": "true", "note": SYNTHETIC_NOTE, "datasets": ", ".join(groups)})
 for name, g in groups.items():
     ds[f"{name}"] = g["h_over_lc"].rename(sample=f"sample_{name}")
     ds[f"{name}"].attrs.update({k: v for k, v in g.attrs.items() if k != "dataset"})

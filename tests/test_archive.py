@@ -38,6 +38,7 @@ def lambda_dataset(alpha, h0=(0.5, 1.0), mesh_error=0.0):
             "h0_over_lc": ("h0_over_lc", h0, {"units": "1", "long_name": "h0 / l_c"}),
             "alpha": ("alpha", alpha, {"units": "1", "long_name": "alpha"}),
         },
+        attrs={"title": "stretch lambda(h0, alpha)"},
     )
 
 

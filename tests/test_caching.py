@@ -174,7 +174,7 @@ KILLED_WRITE = textwrap.dedent(
 
     xr.Dataset.to_netcdf = dying
     ds = xr.Dataset({"z": ("x", np.arange(3.0), {"units": "1", "long_name": "z"})},
-                    coords={"x": ("x", np.arange(3), {"units": "1", "long_name": "x"})})
+                    coords={"x": ("x", np.arange(3), {"units": "1", "long_name": "x"})}, attrs={"title": "z"})
     write_dataset(ds, sys.argv[1], rule="shapes")
     """
 )

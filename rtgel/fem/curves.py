@@ -112,6 +112,8 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
         "corner": ("corner", np.arange(3), {"units": one, "long_name": "triangle corner"}),
     }
     attrs = {
+        "title": f"Axisymmetric FEM stretch curve lambda(alpha) of the seed drop h0/l_c = {h0:.6g} (paper Figs. 2-3)",
+        "source": "NGSolve axisymmetric incompressible neo-Hookean finite elements with load continuation",
         "h0_over_lc": h0,
         "message": curve.message,
         "stretch_definition": STRETCH_DEFINITION,
@@ -136,14 +138,14 @@ def _point_variables(curve):
     one = "1"
     return {
         "stretch": (A, stretch, {"units": one, "long_name": "stretch lambda = h / h0", "definition": STRETCH_DEFINITION}),
-        "tip_height": (A, stretch * h0, {"units": "l_c", "long_name": "deformed drop height h above the film at the cell edge"}),
-        "tip_displacement": (A, curve.array("tip_displacement"), {"units": "l_c", "long_name": "axial displacement u_z of the tip"}),
-        "edge_displacement": (A, curve.array("edge_displacement"), {"units": "l_c", "long_name": "axial displacement u_z of the film surface at the cell edge"}),
+        "tip_height": (A, stretch * h0, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "deformed drop height h above the film at the cell edge"}),
+        "tip_displacement": (A, curve.array("tip_displacement"), {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "axial displacement u_z of the tip"}),
+        "edge_displacement": (A, curve.array("edge_displacement"), {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "axial displacement u_z of the film surface at the cell edge"}),
         "status": (A, status, {"units": one, "long_name": "solution status", "flag_values": np.array([0, 1, 2], np.int8), "flag_meanings": STATUS_FLAG_MEANINGS}),
         "past_limit_point": (A, (status == STATUS_PAST_LIMIT).astype(np.int8), {"units": one, "long_name": "1 where the point lies on the branch reached after a load maximum (snap-through)"}),
         "newton_iterations": (A, curve.array("newton_iterations").astype(np.int32), {"units": one, "long_name": "Newton iterations of the final solve at this alpha"}),
         "factorisations": (A, curve.array("factorisations").astype(np.int32), {"units": one, "long_name": "Jacobian factorisations of the final solve at this alpha"}),
-        "residual": (A, curve.array("residual"), {"units": "G l_c^2", "long_name": "max-norm of the final residual over free dofs"}),
+        "residual": (A, curve.array("residual"), {"units": "1", "comment": "in units of G l_c^2 (shear modulus times capillary length squared)", "long_name": "max-norm of the final residual over free dofs"}),
         "volume_change": (A, curve.array("volume_change"), {"units": one, "long_name": "relative volume change of the cell, integral of (det F - 1) r / integral of r"}),
     }
 
@@ -154,15 +156,15 @@ def _field_variables(surface, vertices):
     vr, vz, tris, vert = vertices
     one = "1"
     return {
-        "surface_r": (("alpha_saved", "surface_point"), surf[0], {"units": "l_c", "long_name": "deformed radial coordinate of the free surface"}),
-        "surface_z": (("alpha_saved", "surface_point"), surf[1], {"units": "l_c", "long_name": "deformed axial coordinate of the free surface (film surface at 0 in the reference)"}),
+        "surface_r": (("alpha_saved", "surface_point"), surf[0], {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "deformed radial coordinate of the free surface"}),
+        "surface_z": (("alpha_saved", "surface_point"), surf[1], {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "deformed axial coordinate of the free surface (film surface at 0 in the reference)"}),
         "surface_two_w": (("alpha_saved", "surface_point"), surf[2], {"units": one, "long_name": "strain-energy density 2W/G on the free surface"}),
-        "surface_r_ref": (("surface_point",), sr, {"units": "l_c", "long_name": "reference radial coordinate of the free-surface point"}),
-        "surface_z_ref": (("surface_point",), sz, {"units": "l_c", "long_name": "reference axial coordinate of the free-surface point"}),
-        "vertex_r_ref": (("vertex",), vr, {"units": "l_c", "long_name": "reference radial coordinate of the mesh vertex"}),
-        "vertex_z_ref": (("vertex",), vz, {"units": "l_c", "long_name": "reference axial coordinate of the mesh vertex"}),
-        "vertex_r": (("alpha_saved", "vertex"), vert[0], {"units": "l_c", "long_name": "deformed radial coordinate of the mesh vertex"}),
-        "vertex_z": (("alpha_saved", "vertex"), vert[1], {"units": "l_c", "long_name": "deformed axial coordinate of the mesh vertex"}),
+        "surface_r_ref": (("surface_point",), sr, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "reference radial coordinate of the free-surface point"}),
+        "surface_z_ref": (("surface_point",), sz, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "reference axial coordinate of the free-surface point"}),
+        "vertex_r_ref": (("vertex",), vr, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "reference radial coordinate of the mesh vertex"}),
+        "vertex_z_ref": (("vertex",), vz, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "reference axial coordinate of the mesh vertex"}),
+        "vertex_r": (("alpha_saved", "vertex"), vert[0], {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "deformed radial coordinate of the mesh vertex"}),
+        "vertex_z": (("alpha_saved", "vertex"), vert[1], {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "deformed axial coordinate of the mesh vertex"}),
         "vertex_two_w": (("alpha_saved", "vertex"), vert[2], {"units": one, "long_name": "strain-energy density 2W/G at the mesh vertex"}),
         "triangles": (("triangle", "corner"), tris.astype(np.int32), {"units": one, "long_name": "mesh triangles as vertex indices (-1: padding)"}),
     }
@@ -223,7 +225,8 @@ def collect_curves(curves, shapes=None):
     if shapes is not None:
         beta = np.array([float(shapes.beta.sel(h0_over_lc=h, method="nearest")) for h in h0])
         ds["beta"] = ("h0_over_lc", beta, {"units": "1", "long_name": "beta = z_c / h0 from the shape (Eq. 2)", "definition": shapes.attrs.get("beta_definition", "")})
-    keep = ("stretch_definition", "length_unit", "stress_unit", "film_height_lc", "cell_radius_lc", "formulation")
+    keep = ("source", "stretch_definition", "length_unit", "stress_unit", "film_height_lc", "cell_radius_lc", "formulation")
     ds.attrs.update({k: curves[0].attrs[k] for k in keep})
     ds.attrs["flag_meanings_status"] = STATUS_FLAG_MEANINGS
+    ds.attrs["title"] = "Axisymmetric FEM stretch lambda(alpha) of the seed-drop family (paper Fig. 3)"
     return ds

@@ -40,8 +40,8 @@ def _run(h0, alphas, save, fem_cfg, shapes_cfg, threads):
         load=("load", np.arange(ds.sizes["load"]), {"units": "1", "long_name": "load step index"}),
         saved=("saved", np.arange(ds.sizes["saved"]), {"units": "1", "long_name": "saved load index"}),
     )
-    ds["profile_r"] = ("profile_point", drop.r, {"units": "l_c", "long_name": "seed-drop profile r, tip to foot (Eq. 5)"})
-    ds["profile_z"] = ("profile_point", drop.z, {"units": "l_c", "long_name": "seed-drop profile z above the film, tip to foot (Eq. 5)"})
+    ds["profile_r"] = ("profile_point", drop.r, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "seed-drop profile r, tip to foot (Eq. 5)"})
+    ds["profile_z"] = ("profile_point", drop.z, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "seed-drop profile z above the film, tip to foot (Eq. 5)"})
     ds["message"] = ((), ds.attrs.pop("message"), {"units": "1", "long_name": "how the continuation ended"})
     ds["beta"] = ((), drop.beta, {"units": "1", "long_name": "beta = z_c / h0 of the seed drop (Eq. 2)"})
     return ds
@@ -82,6 +82,7 @@ def stepped_drops(exp, G_Pa, omega_steps_rpm, h0_over_lc, n_omega, fem_cfg, shap
     ds["h_mm"] = (ds["stretch"] * ds["h0_over_lc"] * lc * 1e3).assign_attrs(units="mm", long_name="steady drop height h = lambda h0")
     ds["h0_mm"] = (ds["h0_over_lc"] * lc * 1e3).assign_attrs(units="mm", long_name="seed-drop height h0")
     ds.attrs.update(_experiment_attrs(exp, lc, G_Pa))
+    ds.attrs["title"] = "Axisymmetric FEM of seed drops stretched by successive speed steps (paper Fig. 2B-C)"
     return ds
 
 
@@ -100,6 +101,7 @@ def stretched_drops(exp, G_Pa, h0_over_lc, n_load, fem_cfg, shapes_cfg, threads=
     ds.attrs.update(_experiment_attrs(exp, lc, G_Pa))
     ds.attrs["omega2_rpm"] = float(exp["omega2_rpm"])
     ds.attrs["alpha_tilde"] = experiment.alpha_tilde(G_Pa)
+    ds.attrs["title"] = "Axisymmetric FEM of seed drops stretched by one speed jump into hairs (paper Fig. 1A)"
     return ds
 
 
