@@ -2,7 +2,10 @@
 
 Each variable is compared on the coordinates both sides share (float coordinates rounded to 12
 significant digits, so grids built differently still meet); the report gives the largest absolute
-and relative differences against tolerances, as a Markdown report or a CSV table.
+and relative differences against tolerances, as a Markdown report or a CSV table. Changes of a
+variable's metadata (units, long_name, comment, stored type: e.g. a length in "l_c" now in "1" with the
+scale in a comment) get a row of their own, marked "metadata differs": informational, so the verdict
+and the exit code still say whether the values agree.
 """
 
 from __future__ import annotations
@@ -63,8 +66,14 @@ class Row:
 
     @property
     def ok(self) -> bool:
-        return self.status == "ok"
+        return self.status == "ok" or self.status in INFORMATIONAL
 
+
+#: Statuses reported but not counted as a difference: the values are compared by the other rows.
+INFORMATIONAL = ("metadata differs",)
+
+#: Variable attributes whose changes are reported.
+METADATA_ATTRS = ("units", "long_name", "comment")
 
 FIELDS = ("dataset", "variable", "status", "compared", "max_abs", "max_rel", "at", "rtol", "atol", "note")
 
@@ -163,6 +172,18 @@ def _where(da, flat_index: int) -> str:
     return ", ".join(parts)
 
 
+def compare_metadata(dataset: str, name: str, a, b) -> Row | None:
+    """A "metadata differs" row if units, long_name, comment or the stored type of a variable changed."""
+    changes = [
+        f"{attr}: {a.attrs.get(attr, '(none)')!r} -> {b.attrs.get(attr, '(none)')!r}"
+        for attr in METADATA_ATTRS
+        if a.attrs.get(attr) != b.attrs.get(attr)
+    ]
+    if a.dtype != b.dtype:
+        changes.append(f"dtype: {a.dtype} -> {b.dtype}")
+    return Row(dataset, name, "metadata differs", note="; ".join(changes)) if changes else None
+
+
 def _variables(ds) -> list[str]:
     """Data variables and the coordinates that are not indexes (those are compared by aligning)."""
     return sorted(list(ds.data_vars) + [c for c in ds.coords if c not in ds.indexes])
@@ -187,6 +208,10 @@ def compare_result_sets(a: ResultSet, b: ResultSet, tol: Tolerances) -> list[Row
                 rows.append(Row(key, name, "only in B"))
             else:
                 rows.append(compare_variable(key, name, da[name], db[name], tol))
+        for name in sorted(set(da.variables) & set(db.variables)):  # index coordinates too
+            meta = compare_metadata(key, name, da[name], db[name])
+            if meta is not None:
+                rows.append(meta)
     return rows
 
 
@@ -219,7 +244,10 @@ def _provenance(rs: ResultSet) -> str:
 
 def format_markdown(a: ResultSet, b: ResultSet, rows: list[Row], tol: Tolerances) -> str:
     failed = [r for r in rows if not r.ok]
+    info = [r for r in rows if r.status in INFORMATIONAL]
     verdict = "PASS: every variable agrees within tolerance" if not failed else f"FAIL: {len(failed)} of {len(rows)} rows differ"
+    if info:
+        verdict += f"; {len(info)} variables with changed metadata (units, long_name, comment or type; informational)"
     lines = [
         "# Comparison of result sets",
         "",

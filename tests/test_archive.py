@@ -284,3 +284,31 @@ def test_table_with_empty_text_cells_agrees_with_itself(tmp_path):
     (tmp_path / "t.csv").write_text("quantity,value,note\nbeta,0.29,\nG,41.5,fixed seed\n")
     rows, _, _ = compare(tmp_path, tmp_path)
     assert [(r.variable, r.status) for r in rows] == [("note", "ok"), ("value", "ok")]
+
+
+def test_metadata_change_is_reported_but_values_decide(tmp_path, capsys):
+    """Files from before the CF conventions (length units "l_c", int64 indices) against files after:
+    the changed units, comment and stored type are reported as informational rows; the values agree."""
+    old, new = tmp_path / "old/results", tmp_path / "new/results"
+    ds = lambda_dataset(np.linspace(0, 1, 11))
+    ds["tip_height"] = ds["lambda"].assign_attrs(units="l_c", long_name="drop height")
+    ds = ds.assign_coords(sample=("sample", np.arange(3), {"units": "1", "long_name": "sample index"}))
+    (old / "fem").mkdir(parents=True)
+    ds.to_netcdf(old / "fem/lambda_alpha.nc")  # the former writer: int64 kept, units as they were
+    ds["tip_height"].attrs.update(units="1", comment="in units of the capillary length l_c")
+    write_dataset(ds, new / "fem/lambda_alpha.nc", rule="collect_fem")
+    rows, md, table = compare(old, new)
+    assert all(r.ok for r in rows), [r for r in rows if not r.ok]
+    meta = {r.variable: r.note for r in rows if r.status == "metadata differs"}
+    assert set(meta) == {"tip_height", "sample"}
+    assert "units: 'l_c' -> '1'" in meta["tip_height"] and "comment: '(none)' -> 'in units of the capillary length l_c'" in meta["tip_height"]
+    assert meta["sample"] == "dtype: int64 -> int32"
+    value_rows = [r for r in rows if r.status == "ok"]
+    assert value_rows and all(r.max_abs == 0 for r in value_rows)
+    assert "PASS" in md and "2 variables with changed metadata" in md and "metadata differs" in table
+    assert compare_main([str(old), str(new)]) == 0
+    # a change of values is still a failure, whatever the metadata does
+    ds["tip_height"] = ds["tip_height"] * 1.01
+    write_dataset(ds, new / "fem/lambda_alpha.nc", rule="collect_fem")
+    assert compare_main([str(old), str(new)]) == 1
+    capsys.readouterr()
