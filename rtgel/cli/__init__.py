@@ -1,7 +1,8 @@
 """Command line of rtgel: `python -m rtgel <command> ...`, one argparse subcommand per module.
 
 Every command-line parser of the package lives here: `fit-hairs` (rtgel.cli.fit), `verify` and
-`compare` (rtgel.cli.archive). Each module defines ``register(subparsers)``, which adds its parsers
+`compare` (rtgel.cli.archive), `fem-threshold` (rtgel.cli.fem), `fit-drops` and `predict`
+(rtgel.cli.calibration). Each module defines ``register(subparsers)``, which adds its parsers
 and sets ``func`` (called with the parsed arguments, returning the exit code).
 """
 
@@ -12,9 +13,9 @@ import sys
 
 import rtgel
 
-from . import archive, fit
+from . import archive, calibration, fem, fit
 
-COMMAND_MODULES = (archive, fit)
+COMMAND_MODULES = (archive, calibration, fit, fem)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -126,13 +126,19 @@ properties:
       additionalProperties: false
       required: [name, path, kind, experiment]
       properties:
-        name: {type: string, pattern: "^(?!synthetic_)[A-Za-z0-9][A-Za-z0-9_-]*$"}
+        name: {type: string, pattern: "^(?!synthetic_|drops_)[A-Za-z0-9][A-Za-z0-9_-]*$"}
         path: {type: string, minLength: 1}
-        kind: {enum: [hairs, drops]}
+        kind:
+          enum: [hairs, drops, stretched_drops]
+          description: "hairs: fit alpha~, G; drops: fit mu, sigma; stretched_drops: drops before/after each speed step, fit G (results/fits/G_drops_<name>.nc)"
         experiment: {type: string}
         column: {type: string, minLength: 1}
         unit: {type: string, description: "lc (h/l_c), m, mm or um"}
         initial: {type: string, description: drop set for mu, sigma (default fit.initial)}
+        rel_err:
+          type: number
+          exclusiveMinimum: 0
+          description: "stretched_drops: sd of h0 and h relative to the value where the file has no error columns (default rtgel.calibration.DEFAULT_REL_ERR = 0.03)"
 
   fem:
     type: object
@@ -158,6 +164,14 @@ properties:
           root_zone_z: {type: number, minimum: 0}
           refine_root_zone: {type: number, exclusiveMinimum: 0, maximum: 1}
           root_zone_hmin: {type: number, minimum: 0}
+      element:
+        enum: [taylor_hood, p2bubble_p1disc]
+        default: taylor_hood
+        description: "mixed element (rtgel.fem.neohooke.mixed_space): Taylor-Hood P2/P1 or P2 + cubic bubbles / discontinuous P1"
+      condense:
+        type: boolean
+        default: true
+        description: static condensation of the element-local dofs (p2bubble_p1disc; Taylor-Hood has none)
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
       save_alpha:
