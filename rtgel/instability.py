@@ -94,5 +94,6 @@ def omega1_sweep(melts, radii_m, omega1_rpm, viscosity_Pa_s, thickness_m):
             "R": ("R", radii, {"units": "m", "long_name": "cylinder radius"}),
             "omega1": ("omega1", omega1, {"units": "rpm", "long_name": "rotation speed of the instability step"}),
         },
-        attrs={"viscosity_Pa_s": viscosity_Pa_s, "coating_thickness_m": thickness_m},
+        attrs={"title": "Capillary length, fastest wavelength and growth time of the thin-film Rayleigh-Taylor instability (paper Fig. S2)",
+               "source": "linear stability of a thin viscous coating (rtgel.instability)", "viscosity_Pa_s": viscosity_Pa_s, "coating_thickness_m": thickness_m},
     )

@@ -74,7 +74,9 @@ def drop_fit_dataset(name, drops: Drops, fit: DropFit, lc_m, rho_kg_per_m3, g_ef
     }
     if drops.omega2_rpm is not None:
         data["omega2_rpm"] = ("row", drops.omega2_rpm, {"units": "rpm", "long_name": "speed of the stretching step"})
-    attrs = {"dataset": name, "model": fit.model, "G_Pa": fit.G_Pa, "G_low_Pa": fit.G_low_Pa, "G_high_Pa": fit.G_high_Pa,
+    attrs = {"title": f"Elastic modulus G from the stretched drops of {name} (paper Figs. 2B-C, 3)",
+             "source": "maximum likelihood of the measured heights against the FEM lambda(alpha) surface (rtgel.calibration)",
+             "dataset": name, "model": fit.model, "G_Pa": fit.G_Pa, "G_low_Pa": fit.G_low_Pa, "G_high_Pa": fit.G_high_Pa,
              "level": fit.level, "low_end_at_fem_reach": str(fit.low_at_reach).lower(), "n_used": fit.n_used,
              "n_drops_used": fit.n_drops_used, "chi2": fit.chi2, "dof": fit.dof, "lc_m": lc_m, "rho_kg_per_m3": rho_kg_per_m3,
              "excluded": "; ".join(f"row {e['row']} ({e['drop']}): {e['reason']}" for e in fit.excluded) or "none",
