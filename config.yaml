@@ -96,9 +96,10 @@ fit:
   contamination: 0.01             # contamination weight w, held fixed (null = estimated on [0, 0.2])
 
 # Users' own height measurements, one CSV each (see data/README.md). Example entry:
-#   - name: my_hairs              # used in results/fits/G_<name>.nc; must not start with synthetic_
+#   - name: my_hairs              # used in results/fits/G_<name>.nc; must not start with synthetic_ or drops_
 #     path: data/my_hairs.csv     # relative to the working folder
-#     kind: hairs                 # hairs (stretched pattern: fit G) or drops (initial pattern: fit mu, sigma)
+#     kind: hairs                 # hairs (stretched pattern: fit G), drops (initial pattern: fit mu, sigma) or
+#                                 # stretched_drops (individual drops before/after the speed-up: G per drop file)
 #     experiment: fig1_vps8       # process parameters (melt, R_m, omega1_rpm, omega2_rpm) from experiments
 #     column: h_mm                # optional: h_over_lc or h_mm are found on their own
 #     unit: mm                    # optional: lc, m, mm, um, when the column name does not say
