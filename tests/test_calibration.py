@@ -230,6 +230,19 @@ def test_error_columns_and_units(tmp_path):
     assert d.drop.tolist() == ["row 1"]
 
 
+def test_unstretched_drops_are_refused_and_a_weak_stretch_leaves_the_interval_open(tmp_path):
+    """Reference: the likelihood itself: drops that are not longer than their h0 put no upper bound on G
+    (lambda -> 1 as G -> inf), so there is no estimate (a named error, not a crash); a few drops stretched by
+    less than their error bound G from below only (the interval's high end is infinite, null in JSON)."""
+    short = write(tmp_path / "short.csv", "h0_mm,h_mm,omega2_rpm\n0.5,0.4,800\n0.6,0.55,900\n")
+    code, _, err = cli("fit-drops", short, "--fem", FEM_FILE)
+    assert code == 2 and "short.csv" in err and "no upper bound" in err
+    weak = write(tmp_path / "weak.csv", "h0_mm,h_mm,omega2_rpm\n0.5,0.52,800\n0.6,0.5,900\n0.7,0.8,900\n")
+    code, out, _ = cli("fit-drops", weak, "--fem", FEM_FILE, "--json")
+    r = json.loads(out)
+    assert code == 0 and r["G_Pa"] > 0 and r["G_low_Pa"] < r["G_Pa"] and r["G_high_Pa"] is None
+
+
 def test_shortened_drop_is_flagged(tmp_path):
     """A row with h < h0 is kept (noise can do it) but named in the output."""
     path = write(tmp_path / "d.csv", "h0_over_lc,h_over_lc\n1.0,1.3\n1.5,1.45\n0.8,1.0\n")

@@ -34,6 +34,9 @@ ADMIT_SIGMA = 2.0
 _DT = 1e-6
 _GN_ITERATIONS = 30
 _GN_RTOL = 1e-9
+#: The largest alpha of the drops at the stiffest G searched: below it the stretch (lambda - 1 ~ beta alpha / 3)
+#: is far below any measurement error, so the profile is flat there and a larger G tells nothing new.
+_ALPHA_AT_CEILING = 1e-6
 
 
 @dataclass(frozen=True)
@@ -169,15 +172,20 @@ def _last_finite(f, inner, outer):
     return lo
 
 
-def _interval_end(prof, logG_hat, chi2_min, q, direction, log_floor):
-    """(log G, at the reach) of the profile's crossing of chi2_min + q on one side of the estimate; the floor
-    (the FEM's reach) is returned with True when it comes first."""
+def _interval_end(prof, logG_hat, chi2_min, q, direction, log_floor, log_ceiling):
+    """(log G, at a bound) of the profile's crossing of chi2_min + q on one side of the estimate. The floor
+    (the FEM's reach) is returned with True when it comes first; on the stiff side, a profile still below the
+    threshold at the ceiling (no stretch the errors could resolve) gives an open end, (inf, True)."""
     f = lambda lg: prof(math.exp(lg)) - chi2_min - q  # noqa: E731
     step, inner = 0.05, logG_hat
     for _ in range(60):
         outer = inner + direction * step
         if direction < 0 and outer < log_floor:
             outer = log_floor
+        if direction > 0 and outer >= log_ceiling:
+            if f(log_ceiling) < 0:
+                return math.inf, True
+            outer = log_ceiling
         v = f(outer)
         if not math.isfinite(v) or v > 0:
             if not math.isfinite(v):
@@ -191,13 +199,14 @@ def _interval_end(prof, logG_hat, chi2_min, q, direction, log_floor):
     return inner, False
 
 
-def _maximise(prof, log_g0, log_floor):
+def _maximise(prof, log_g0, log_floor, log_ceiling):
     """(log G, -2 log L) at the profile's maximum: a coarse scan around the start (moved until the best point is
-    inside it, or at the reach's floor), then a bounded search between the best point's neighbours."""
+    inside it, or at the reach's floor or the ceiling), then a bounded search between the best point's
+    neighbours."""
     centre = log_g0
     for _ in range(20):
         grid = centre + np.linspace(-1.0, 1.0, 11)
-        grid = grid[grid > log_floor]
+        grid = grid[(grid > log_floor) & (grid <= log_ceiling)]
         i = int(np.argmin([prof(math.exp(v)) for v in grid]))
         if 0 < i < grid.size - 1 or (i == 0 and grid[0] - log_floor < 0.2):
             break
@@ -242,13 +251,17 @@ def fit_drops(drops: Drops, surface, lc_m, rho_kg_per_m3, g_eff_m_per_s2, level=
     prof = _Profile(x, y, drops.h0_err[keep], drops.h_err[keep], w0, group, a, surface)
     # the smallest G keeping every used drop within the reach (alpha = a h0 / G <= alpha_reach)
     log_floor = math.log(float(np.max(a * x / surface.reach_alpha(x)))) if surface.name == "fem" else -math.inf
+    log_ceiling = math.log(float(np.max(a * x)) / _ALPHA_AT_CEILING)
     g0 = max(_start_G(x, y, a), math.exp(log_floor) * 1.05 if math.isfinite(log_floor) else 0.0)
-    logG, chi2_min = _maximise(prof, math.log(g0), log_floor)
+    logG, chi2_min = _maximise(prof, min(math.log(g0), log_ceiling - 1.0), log_floor, log_ceiling)
+    if logG > log_ceiling - 1.0:
+        raise ValueError(f"{drops.path}: the drops show no stretch the errors can resolve (h = h0 within errors, "
+                         "or shorter): G has no upper bound, so no estimate")
     prof.best = prof.t.copy()
     t_hat = prof.t.copy()
     q = float(sps.chi2.ppf(level, 1))
-    lg_lo, at_reach = _interval_end(prof, logG, chi2_min, q, -1, log_floor)
-    lg_hi, _ = _interval_end(prof, logG, chi2_min, q, +1, log_floor)
+    lg_lo, at_reach = _interval_end(prof, logG, chi2_min, q, -1, log_floor, log_ceiling)
+    lg_hi, _ = _interval_end(prof, logG, chi2_min, q, +1, log_floor, log_ceiling)
     _, rx, ry = prof.chi2(math.exp(logG), t_hat)
     residuals, outliers = _residual_rows(drops, keep, w0, rx, ry)
     n_obs = int(keep.sum() + w0.sum())
