@@ -121,23 +121,25 @@ fem:
     order: 2                         # displacement order (pressure order - 1), geometry curving order
     # root zone r <= root_zone_r h0, z <= root_zone_z h0 (the hair's root above the bonded film, where the
     # strain concentrates at large alpha): elements of refine_root_zone times the drop's size (>= root_zone_hmin).
-    # Off (0) by default: it refines lambda at large alpha but shortens the continuation (see rtgel.fem.cell).
+    # Off (0) by default: lambda is mesh-converged without it, and the valid range it adds costs more than it
+    # gains (docs/physics.md#range-of-validity).
     root_zone_r: 0.0
     root_zone_z: 0.0
     refine_root_zone: 1.0
     root_zone_hmin: 0.0
-  # Mixed element: taylor_hood (P2/P1) or p2bubble_p1disc (P2 + cubic bubbles / discontinuous P1,
-  # locally incompressible: element-mean J = 1, where Taylor-Hood's spans [0.08, 2.8] at alpha = 10
-  # for h0 = 1 l_c; about 1.1x the cost per curve with condense), measured in
-  # docs/physics.md#incompressibility; switching the default is the next step, with validity tracking.
-  element: taylor_hood
+  # Mixed element: p2bubble_p1disc (P2 + cubic bubbles / discontinuous P1, locally incompressible:
+  # element-mean J = 1, where Taylor-Hood's spans [0.08, 2.8] at alpha = 10 for h0 = 1 l_c) or
+  # taylor_hood (P2/P1), measured in docs/physics.md#incompressibility.
+  element: p2bubble_p1disc
   condense: true                     # static condensation of p2bubble_p1disc's bubbles and linear pressures
   alpha_max: 20.0                    # requested alphas 0, alpha_step, ..., alpha_max
   alpha_step: 0.25
   save_alpha: [2.0, 4.0, 6.0, 8.0, 10.0, 12.0]   # alphas at which the deformed mesh and 2W/G are saved
   # Solver settings: overrides of the defaults of rtgel.fem.newton.NewtonSettings and
-  # rtgel.fem.continuation.ContinuationSettings, where each is documented (empty: the defaults).
-  # e.g. continuation: {control: work}, newton: {max_iterations: 8}
+  # rtgel.fem.continuation.ContinuationSettings, where each is documented (empty: the defaults),
+  # the validity tracking's among them (docs/physics.md#range-of-validity): a point is valid where
+  # every sampled det F lies in [1/j_factor, j_factor] (2), and a curve stops at its first point that
+  # is not (stop_at_invalid: true). e.g. continuation: {stop_at_invalid: false}, newton: {max_iterations: 8}
   continuation: {}
   newton: {}
   threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)

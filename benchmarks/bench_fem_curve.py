@@ -2,11 +2,13 @@
 
 One drop (default h0/l_c = 1), alpha from 0 to 12 in steps of 0.25 (49 output points), the
 default mesh of config.yaml, one thread (NGSolve and BLAS), for Taylor-Hood and for
-p2bubble_p1disc condensed (and, with --uncondensed, uncondensed). Prints per element the time of
-the curve (best of --repeat runs, wall and CPU), the dofs (total and factorised), Newton iterations
-and factorisations per output point, the ratio to its own floor (one Jacobian assembly plus one
-factorisation per output point, timed on the same mesh) and the ratio of its CPU time to
-Taylor-Hood's. Not a test: run it by hand,
+p2bubble_p1disc condensed (and, with --uncondensed, uncondensed). The curves go on past their last
+valid point (stop_at_invalid off), so both elements solve the same alphas. Prints per element the
+time of the curve (best of --repeat runs, wall and CPU), the share of it spent on validity and
+stability tracking (rtgel.fem.validity), the dofs (total and factorised), Newton iterations and
+factorisations per output point, the ratio to its own floor (one Jacobian assembly plus one
+factorisation per output point, timed on the same mesh), the last valid alpha, and the ratio of
+its CPU time to Taylor-Hood's. Not a test: run it by hand,
 
     python benchmarks/bench_fem_curve.py [--h0 1.0] [--repeat 3] [--uncondensed]
 """
@@ -17,6 +19,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[var] = "1"
 
 import argparse  # noqa: E402
+import dataclasses  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
@@ -37,6 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def time_curve(drop, alphas, cfg, element, condense, repeat):
     """The best of `repeat` runs (by CPU time) of one curve with this element, from meshing on."""
     spec, newton, cont = settings_from_config(cfg)
+    cont = dataclasses.replace(cont, stop_at_invalid=False)
     best = None
     for _ in range(repeat):
         w0, c0 = time.perf_counter(), time.process_time()
@@ -68,29 +72,27 @@ def floor_times(problem, reps=10):
 
 def report(name, run, n, repeat, reference_cpu):
     curve, problem = run["curve"], run["problem"]
-    q = problem.progress()
-    t = time.process_time()
-    for _ in range(10):
-        problem.progress()
-    t_log = (time.process_time() - t) / 10
+    q = problem.validity()
     t_fact, t_res = floor_times(problem)
     floor = n * t_fact
     status = curve.array("status")
     print(f"-- {name}: {problem.element_description}")
     print(f"mesh: {problem.cell.mesh.ne} triangles, {problem.fes.ndof} dofs, {sum(problem.freedofs)} factorised, one thread")
     print(f"curve: {run['cpu']:.2f} s CPU ({run['wall']:.2f} s wall), of which mesh+setup {run['setup_cpu']:.2f} s CPU  [best of {repeat}]")
+    print(f"tracking (validity every point, inertia every 4th): {curve.tracking_cpu_s:.2f} s CPU, "
+          f"{100 * curve.tracking_cpu_s / run['cpu']:.1f}% of the curve (target <= 30%)")
     print(f"converged points: {int(np.sum(status == 0))}/{n}; {curve.message}")
+    print(f"verdict: {curve.stop_reason} at alpha = {curve.alpha_stop:g}; valid to alpha = {curve.alpha_valid_max:g}; "
+          f"cavitation at alpha = {curve.alpha_cavitation:.3f}")
     print(f"continuation steps {curve.steps} (failed {curve.failed_steps}, tip-controlled {curve.tip_steps}); "
           f"{curve.factorisations} factorisations")
     print(f"Newton iterations per output point: {np.mean(curve.array('newton_iterations')[1:]):.2f} "
           f"(all steps: {curve.residual_evaluations / n:.2f} residuals, {curve.factorisations / n:.2f} factorisations per point)")
     print(f"one assembly + factorisation: {1e3 * t_fact:.1f} ms CPU; one residual: {1e3 * t_res:.1f} ms CPU")
     print(f"floor (one assembly + one factorisation per output point): {floor:.2f} s; ratio curve/floor = {run['cpu'] / floor:.2f}")
-    print(f"at alpha = {curve.alphas[-1]:g}: element-mean J in [{q['J_mean_min']:.6g}, {q['J_mean_max']:.6g}], "
-          f"max sigma_m at element centres {q['sigma_m_max']:.4g} G")
-    print(f"progress log line: {1e3 * t_log:.1f} ms CPU ({100 * t_log * curve.steps / run['cpu']:.1f}% of the mean step)")
+    print(f"at alpha = {curve.alphas[-1]:g}: pointwise J in [{q['J_min']:.4g}, {q['J_max']:.4g}], element-mean J in "
+          f"[{q['J_mean_min']:.6g}, {q['J_mean_max']:.6g}], max sigma_m {q['sigma_m_max']:.4g} G")
     print(f"CPU time against Taylor-Hood: x{run['cpu'] / reference_cpu:.2f}")
-    print(f"target <= 3 s per curve on one core: {'met' if run['cpu'] <= 3.0 else 'missed'} (CPU time)")
 
 
 def main():

@@ -448,10 +448,24 @@ def _model_tables(name, pf: PatternFit, beta_note, grid, suffix):
         data.update({v.replace(f"_{key}", f"_{key}{suffix}", 1): value for v, value in d.items()})
         rows += r
     if "fem" in pf.fits:
-        d = pf.fits["fem"].aic - pf.fits["eq3"].aic
-        data[f"delta_aic_fem_minus_eq3{suffix}"] = _scalar(d, "1", f"AIC(FEM surface) - AIC(Eq. 3), {pf.model} model; negative favours the FEM transform")
-        rows.append(_row(name, "compare", "delta_aic_fem_minus_eq3", d, note="negative favours the FEM transform"))
+        d, note = _aic_comparison(pf)
+        data[f"delta_aic_fem_minus_eq3{suffix}"] = _scalar(d, "1", f"AIC(FEM surface) - AIC(Eq. 3), {pf.model} model; {note}")
+        rows.append(_row(name, "compare", "delta_aic_fem_minus_eq3", d, note=note))
     return data, [dict(r, model=pf.model) for r in rows]
+
+
+def _aic_comparison(pf: PatternFit):
+    """(AIC(FEM surface) - AIC(Eq. 3), what it says); NaN with the reason in words where either fit
+    has no estimate, typically a pattern that needs the FEM surface beyond its valid points."""
+    fem, eq3 = pf.fits["fem"], pf.fits["eq3"]
+    if np.isfinite(fem.aic) and np.isfinite(eq3.aic):
+        return fem.aic - eq3.aic, "negative favours the FEM transform"
+    if np.isfinite(fem.aic):
+        return np.nan, "no comparison: Eq. 3 gives no fit within the alpha~ bounds"
+    surface = pf.transforms["fem"]
+    reach = ", ".join(f"{h:g}: {a:g}" for h, a in zip(surface.h0, surface.alpha_max))
+    return np.nan, (f"no comparison: the pattern needs the FEM surface beyond its valid points (it covers alpha~ up to "
+                    f"{surface.max_alpha_tilde(pf.cut):.3g} for drops up to the cut; last valid alpha per h0/l_c {reach})")
 
 
 def pattern_tables(name, pf: PatternFit, beta_note, truth=None, compare=()):

@@ -67,9 +67,9 @@ def test_element_mean_J_is_one(runs):
     each element, so the r-weighted element mean of det F is 1 to the Newton tolerance at alpha = 6;
     Taylor-Hood's continuous pressure does not impose it element by element (it is off by > 1e-3)."""
     for h0 in (1.0, 0.5):
-        p2b = runs[h0, "p2b"][0].progress()
+        p2b = runs[h0, "p2b"][0].validity()
         assert abs(p2b["J_mean_min"] - 1) < 1e-8 and abs(p2b["J_mean_max"] - 1) < 1e-8
-        th = runs[h0, "th"][0].progress()
+        th = runs[h0, "th"][0].validity()
         assert max(1 - th["J_mean_min"], th["J_mean_max"] - 1) > 1e-3
 
 
@@ -115,13 +115,14 @@ def test_unknown_element_and_order_are_refused():
 
 
 def test_dataset_names_the_element_and_the_log_has_one_line_per_alpha(caplog):
-    """Reference: the requested alphas. The job log gets one progress line per solved alpha (its
-    element-mean J is 1 for this element), and the dataset's formulation names the element."""
+    """Reference: the requested alphas. The job log gets one progress line per solved alpha (with
+    the pointwise J range and the largest mean stress) and one verdict line, and the dataset's
+    formulation names the element."""
     drop = pendant_drop(1.0, n_points=101)
     coarse = MeshSpec(maxh_rel=0.3, maxh_max=0.4, refine_foot=0.5, refine_tip=0.5)
     with caplog.at_level(logging.INFO, logger="rtgel.fem.continuation"):
         ds = solve_drop(drop.r, drop.z, alpha_grid(2.0, 1.0), [2.0], coarse, element="p2bubble_p1disc")
     lines = [r.getMessage() for r in caplog.records if r.name == "rtgel.fem.continuation"]
-    assert [line.split(":")[0] for line in lines] == ["alpha 0", "alpha 1", "alpha 2"]
-    assert "element-mean J [1, 1]" in lines[-1] and "max sigma_m" in lines[-1]
+    assert [line.split(":")[0] for line in lines] == ["alpha 0", "alpha 1", "alpha 2", "stop"]
+    assert "J [" in lines[-2] and "max sigma_m" in lines[-2] and lines[-1].startswith("stop: reached at alpha 2")
     assert "discontinuous P1" in ds.attrs["formulation"] and "condensed" in ds.attrs["formulation"]

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .validity import Tracker
+
 #: One line per solved requested alpha (the FEM jobs send it to their log file, for `tail -f`).
 log = logging.getLogger(__name__)
 
@@ -29,6 +31,10 @@ STATUS_CONVERGED = 0
 STATUS_NOT_REACHED = 1  # the continuation stopped below this alpha
 STATUS_PAST_LIMIT = 2  # converged, on a branch past a load maximum (alpha decreasing along it)
 STATUS_FLAG_MEANINGS = "converged not_reached past_limit_point"
+
+#: How the messages of the two stops the verdict tells apart begin (rtgel.fem.validity).
+STOPPED_AT_LOAD_MAXIMUM = "stopped: load maximum"
+STOPPED_TIP_CONTROL_FAILED = "stopped: tip-controlled continuation failed"
 
 
 @dataclass(frozen=True)
@@ -65,6 +71,23 @@ class ContinuationSettings:
     #: past a load maximum, give up once the load has fallen this far below it (the branch
     #: descends instead of rising again: no larger alpha on the quasi-static path)
     max_descent: float = 1.0
+    #: validity and stability tracking (rtgel.fem.validity, docs/physics.md#range-of-validity):
+    #: a point is valid where every sampled det F lies in [1 / j_factor, j_factor]
+    j_factor: float = 2.0
+    #: stop at the first point that is not valid (beyond it the mesh no longer resolves the strain,
+    #: and neither the figures nor the fits use the points); false: go on and flag them
+    stop_at_invalid: bool = True
+    #: mean stress (in G) above which the neo-Hookean solid cavitates (5/2, Ball 1982)
+    cavitation_stress: float = 2.5
+    #: the tangent's inertia is checked at every stability_every-th requested alpha and at the end
+    stability_every: int = 4
+    #: rho of the Finsler matrix A + rho B^T D^-1 B (in G), see NeoHookeanCell._constrained_tangent
+    stability_penalty: float = 1e4
+    #: alpha_unstable is bisected to this width
+    bisect_tolerance: float = 0.01
+    #: a path the solver cannot continue ends at a loss of stability where the lowest eigenvalue on
+    #: the constraint has fallen below this fraction of its stress-free value (rtgel.fem.validity)
+    critical_ratio: float = 0.05
 
 
 @dataclass
@@ -80,6 +103,17 @@ class CurvePoint:
     factorisations: int = 0
     residual: float = float("nan")
     volume_change: float = float("nan")
+    # validity (rtgel.fem.validity): pointwise and element-mean det F, the largest mean stress and where
+    J_min: float = float("nan")
+    J_max: float = float("nan")
+    J_mean_min: float = float("nan")
+    J_mean_max: float = float("nan")
+    sigma_m_max: float = float("nan")
+    sigma_m_r: float = float("nan")
+    sigma_m_z: float = float("nan")
+    #: negative eigenvalues of the tangent on the constraint (-1: not checked at this point)
+    negative_eigenvalues: int = -1
+    valid: bool = False
 
 
 @dataclass
@@ -95,8 +129,20 @@ class Curve:
     points: list
     max_alpha_reached: float = float("nan")
     limit_alpha: float = float("nan")
-    #: the continuation stopped at a loss of stability (tangent with an extra negative eigenvalue)
-    stability_lost: bool = False
+    # the verdict (rtgel.fem.validity.Tracker.finish)
+    alpha_cavitation: float = float("nan")
+    cavitation_r: float = float("nan")
+    cavitation_z: float = float("nan")
+    alpha_unstable: float = float("nan")
+    #: how alpha_unstable was found: "bisection" (between checked points) or an extrapolation ("": never)
+    alpha_unstable_method: str = ""
+    #: the mode where the stability is lost, array (vertex, (r, z)) (None: never)
+    unstable_mode: np.ndarray | None = None
+    #: at a stop the solver could not continue: lowest eigenvalue on the constraint / its stress-free value
+    critical_ratio: float = float("nan")
+    alpha_valid_max: float = float("nan")
+    stop_reason: str = ""
+    alpha_stop: float = float("nan")
     steps: int = 0
     failed_steps: int = 0
     tip_steps: int = 0
@@ -104,6 +150,8 @@ class Curve:
     factorisations: int = 0
     residual_evaluations: int = 0
     wall_time_s: float = 0.0
+    #: CPU time of the validity and stability tracking within it
+    tracking_cpu_s: float = 0.0
     message: str = ""
 
     def array(self, name):
@@ -113,8 +161,9 @@ class Curve:
 class _Path:
     """Bookkeeping of one continuation: records requested points, tracks the load maximum."""
 
-    def __init__(self, problem, alphas, save_alphas, on_save):
+    def __init__(self, problem, alphas, save_alphas, on_save, tracker):
         self.problem = problem
+        self.tracker = tracker
         self.alphas = alphas
         self.points = [CurvePoint(alpha=float(a)) for a in alphas]
         self.i = 0  # next requested alpha
@@ -142,20 +191,20 @@ class _Path:
         p.factorisations = pb.last_factorisations
         p.residual = res
         p.volume_change = pb.volume_change()
-        if log.isEnabledFor(logging.INFO):
-            log_point(pb, p)
+        self.tracker.point(p)
+        log_point(p)
         if self.on_save is not None and p.alpha in self.save:
             self.on_save(pb, p.alpha)
         self.i += 1
 
 
-def log_point(problem, p: CurvePoint) -> None:
-    """The progress line of a solved point: its load, stretch and Newton work, with the range of the
-    element-mean det F and the largest mean stress (problem.progress, a few ms a point)."""
-    q = problem.progress()
+def log_point(p: CurvePoint) -> None:
+    """The progress line of a solved point: its load, stretch and Newton work, the pointwise det F
+    range, the largest mean stress and whether the point is valid."""
     log.info(
-        "alpha %g: lambda %.6g, %d Newton iterations, %d new factorisations, element-mean J [%.6g, %.6g], max sigma_m %.4g G",
-        p.alpha, p.stretch, p.newton_iterations, p.factorisations, q["J_mean_min"], q["J_mean_max"], q["sigma_m_max"],
+        "alpha %g: lambda %.6g, %d Newton iterations, %d new factorisations, J [%.4g, %.4g], max sigma_m %.4g G%s",
+        p.alpha, p.stretch, p.newton_iterations, p.factorisations, p.J_min, p.J_max, p.sigma_m_max,
+        "" if p.valid else " (not valid)",
     )
 
 
@@ -185,7 +234,8 @@ class Continuation:
             raise ValueError("the requested alphas must be non-negative and strictly increasing")
         self.t0 = time.perf_counter()
         self.problem = problem
-        self.path = _Path(problem, alphas, save_alphas, on_save)
+        self.tracker = Tracker(problem, s)
+        self.path = _Path(problem, alphas, save_alphas, on_save, self.tracker)
         self.curve = Curve(h0=problem.h0, alphas=alphas, points=self.path.points)
         self.h0 = problem.h0
         #: the displacement stepped along under displacement control
@@ -209,7 +259,7 @@ class Continuation:
         if not self.solve_reference():
             self.curve.message = "the reference state is not an equilibrium at alpha = 0"
             return self.finish()
-        while not self.path.done and self.within_step_budget():
+        while not self.path.done and self.within_step_budget() and self.still_stable():
             self.steps += 1
             if not (self.load_step() if self.mode == "load" else self.tip_step()):
                 break
@@ -237,23 +287,31 @@ class Continuation:
             return False
         return True
 
+    def still_stable(self) -> bool:
+        """The path goes on while the tracker has found no loss of stability (beyond it the
+        quasi-static equilibrium is not the one the drop follows) and, if asked, while the points
+        are valid."""
+        if self.tracker.found_instability:
+            self.message = f"stopped: the equilibrium lost stability below alpha = {self.tracker.unstable[0]:.6g}"
+            return False
+        last = self.path.points[self.path.i - 1] if self.path.i else None
+        if self.settings.stop_at_invalid and last is not None and not last.valid:
+            self.message = (f"stopped: det F at alpha = {last.alpha:.6g} leaves [1/{self.settings.j_factor:g}, "
+                            f"{self.settings.j_factor:g}] (J in [{last.J_min:.3g}, {last.J_max:.3g}]): the mesh no longer resolves the strain")
+            return False
+        return True
+
     def explain_stop(self) -> None:
-        """The curve's message and step counts; a failed tip-controlled step is checked for a loss
-        of stability (Newton stagnates there because the path ends, not because the solver fails)."""
-        curve = self.curve
-        pb = self.problem
-        # the dense count needs the uncondensed tangent; a condensed form gets the sparse one
-        count = pb.constrained_negative_eigenvalues if pb.condense else pb.excess_negative_eigenvalues
-        if self.message.startswith("stopped: tip-controlled continuation failed") and count() > 0:
-            curve.stability_lost = True
-            self.message = (
-                f"stopped: the equilibrium lost stability beyond alpha = {self.alpha:.6g}, lambda = {self.lam:.6g} (the "
-                "tangent stiffness has an extra negative eigenvalue: a bifurcation while the load still rises, "
-                "located at the hair's root above the bonded film, where the hydrostatic tension is largest)"
-            )
+        """The curve's message, step counts and verdict (rtgel.fem.validity.Tracker.finish)."""
+        curve, path = self.curve, self.path
+        if self.tracker.found_instability and not self.message:  # found at the last requested alpha
+            self.message = f"stopped: the equilibrium lost stability below alpha = {self.tracker.unstable[0]:.6g}"
         curve.message = self.message or "all requested alphas reached"
         curve.steps, curve.failed_steps, curve.tip_steps = self.steps, self.failed, self.tip_steps
-        curve.limit_alpha = self.path.limit_alpha
+        curve.limit_alpha = path.limit_alpha
+        solved = [p for p in path.points if p.status != STATUS_NOT_REACHED]
+        self.tracker.finish(curve, solved, path.done, self.message.startswith(STOPPED_AT_LOAD_MAXIMUM),
+                            self.message.startswith(STOPPED_TIP_CONTROL_FAILED))
 
     def finish(self) -> Curve:
         """The curve's summary: largest alpha reached, solver counts, wall time."""
@@ -356,7 +414,7 @@ class Continuation:
         if new_alpha < self.alpha and not math.isfinite(path.limit_alpha) and self.alpha >= path.alpha_max:
             path.limit_alpha = self.alpha  # the load passed a maximum: the loading path snaps here
         if math.isfinite(path.limit_alpha) and new_alpha < path.limit_alpha - s.max_descent:
-            self.message = (f"stopped: load maximum at alpha = {path.limit_alpha:.6g}; beyond it the load falls "
+            self.message = (f"{STOPPED_AT_LOAD_MAXIMUM} at alpha = {path.limit_alpha:.6g}; beyond it the load falls "
                             f"(to {new_alpha:.6g}) instead of rising again")
             return False
         here = pb.state()
@@ -390,7 +448,7 @@ class Continuation:
         self.dtip *= s.shrink
         self.tip_failures += 1
         if self.dtip < s.min_tip_step * self.h0 or self.tip_failures > s.max_tip_failures:
-            self.message = f"stopped: tip-controlled continuation failed beyond alpha = {self.alpha:.6g}, lambda = {self.lam:.6g}"
+            self.message = f"{STOPPED_TIP_CONTROL_FAILED} beyond alpha = {self.alpha:.6g}, lambda = {self.lam:.6g}"
             return False
         return True
 

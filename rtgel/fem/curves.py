@@ -20,6 +20,7 @@ from .continuation import (  # noqa: F401  (the datasets' status codes, importab
     continuation,
 )
 from .neohooke import NeoHookeanCell
+from .validity import STOP_REASONS
 from .newton import NewtonSettings
 
 #: How lambda is defined, written into the datasets.
@@ -104,7 +105,11 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
 
     sr, (vr, _, tris, _) = surface[0], vertices
     h0 = curve.h0
+    tracking = settings or ContinuationSettings()
     data = {**_point_variables(curve), **_field_variables(surface, vertices), **_summary_variables(curve, cell, problem)}
+    mode = curve.unstable_mode if curve.unstable_mode is not None else np.full((len(vr), 2), np.nan)
+    for k, axis in enumerate(("r", "z")):
+        data[f"unstable_mode_{axis}"] = (("vertex",), np.asarray(mode)[:, k], {"units": "1", "long_name": f"{axis} component of the displacement mode where stability is lost (largest component 1; NaN: never)"})
     one = "1"
     coords = {
         "alpha": ("alpha", curve.alphas, {"units": one, "long_name": "alpha = rho g_eff h0 / G (Eq. 1)"}),
@@ -119,6 +124,9 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
         "source": "NGSolve axisymmetric incompressible neo-Hookean finite elements with load continuation",
         "h0_over_lc": h0,
         "message": curve.message,
+        "stop_reason": curve.stop_reason,
+        "validity_rule": "valid: converged and every sampled det F in [1/%g, %g]" % (tracking.j_factor, tracking.j_factor),
+        "cavitation_stress_G": tracking.cavitation_stress,
         "stretch_definition": STRETCH_DEFINITION,
         "length_unit": "capillary length l_c",
         "stress_unit": "shear modulus G",
@@ -150,6 +158,25 @@ def _point_variables(curve):
         "factorisations": (A, curve.array("factorisations").astype(np.int32), {"units": one, "long_name": "Jacobian factorisations of the final solve at this alpha"}),
         "residual": (A, curve.array("residual"), {"units": "1", "comment": "in units of G l_c^2 (shear modulus times capillary length squared)", "long_name": "max-norm of the final residual over free dofs"}),
         "volume_change": (A, curve.array("volume_change"), {"units": one, "long_name": "relative volume change of the cell, integral of (det F - 1) r / integral of r"}),
+        **_validity_variables(curve),
+    }
+
+
+def _validity_variables(curve):
+    """Per alpha: what the point is worth (rtgel.fem.validity; docs/physics.md#range-of-validity)."""
+    A = ("alpha",)
+    one = "1"
+    lc = "in units of the capillary length l_c, reference configuration"
+    return {
+        "J_min": (A, curve.array("J_min"), {"units": one, "long_name": "smallest pointwise det F over the sample points of every element"}),
+        "J_max": (A, curve.array("J_max"), {"units": one, "long_name": "largest pointwise det F over the sample points of every element"}),
+        "J_mean_min": (A, curve.array("J_mean_min"), {"units": one, "long_name": "smallest element mean of det F (r-weighted)"}),
+        "J_mean_max": (A, curve.array("J_mean_max"), {"units": one, "long_name": "largest element mean of det F (r-weighted)"}),
+        "sigma_m_max": (A, curve.array("sigma_m_max"), {"units": one, "comment": "in units of the shear modulus G", "long_name": "largest mean stress tr(sigma)/3 (hydrostatic tension)"}),
+        "sigma_m_r": (A, curve.array("sigma_m_r"), {"units": one, "comment": lc, "long_name": "radial coordinate of the largest mean stress"}),
+        "sigma_m_z": (A, curve.array("sigma_m_z"), {"units": one, "comment": lc, "long_name": "axial coordinate of the largest mean stress (film surface at 0)"}),
+        "negative_eigenvalues": (A, curve.array("negative_eigenvalues").astype(np.int32), {"units": one, "long_name": "negative eigenvalues of the tangent on the incompressibility constraint (0: stable; -1: not checked)"}),
+        "valid": (A, curve.array("valid").astype(np.int8), {"units": one, "long_name": "1 where the point is converged and every sampled det F lies in [1/j_factor, j_factor]", "flag_values": np.array([0, 1], np.int8), "flag_meanings": "not_valid valid"}),
     }
 
 
@@ -179,7 +206,13 @@ def _summary_variables(curve, cell, problem):
     return {
         "max_alpha_reached": ((), curve.max_alpha_reached, {"units": one, "long_name": "largest requested alpha solved"}),
         "limit_alpha": ((), curve.limit_alpha, {"units": one, "long_name": "alpha at the first load maximum passed (NaN: none)"}),
-        "stability_lost": ((), np.int8(curve.stability_lost), {"units": one, "long_name": "1 if the continuation stopped where the equilibrium lost stability (tangent stiffness with an extra negative eigenvalue) beyond max_alpha_reached"}),
+        "alpha_valid_max": ((), curve.alpha_valid_max, {"units": one, "long_name": "last alpha of the leading run of valid points"}),
+        "alpha_stop": ((), curve.alpha_stop, {"units": one, "long_name": "alpha where the honest curve ends (see stop_reason)"}),
+        "alpha_cavitation": ((), curve.alpha_cavitation, {"units": one, "long_name": "first alpha where the largest mean stress exceeds the neo-Hookean cavitation limit 5G/2 (NaN: never)"}),
+        "cavitation_r": ((), curve.cavitation_r, {"units": one, "comment": "in units of the capillary length l_c, reference configuration", "long_name": "radial coordinate where the cavitation limit is first exceeded"}),
+        "cavitation_z": ((), curve.cavitation_z, {"units": one, "comment": "in units of the capillary length l_c, reference configuration", "long_name": "axial coordinate where the cavitation limit is first exceeded"}),
+        "alpha_unstable": ((), curve.alpha_unstable, {"units": one, "long_name": "first alpha where the tangent on the constraint loses positive definiteness (NaN: never)", "method": curve.alpha_unstable_method or "none"}),
+        "critical_ratio": ((), curve.critical_ratio, {"units": one, "long_name": "where the solver could not continue: lowest eigenvalue of the tangent on the constraint over its stress-free value (NaN: not such a stop)"}),
         "factorisations_total": ((), curve.factorisations, {"units": one, "long_name": "Jacobian factorisations over the whole continuation"}),
         "n_elements": ((), cell.mesh.ne, {"units": one, "long_name": "mesh triangles"}),
         "n_dofs": ((), problem.fes.ndof, {"units": one, "long_name": "degrees of freedom (displacement and pressure)"}),
@@ -223,12 +256,14 @@ def collect_curves(curves, shapes=None):
     coords["h0_over_lc"] = ("h0_over_lc", h0, {"units": "1", "long_name": "drop height h0 / l_c"})
     ds = xr.Dataset(data, coords=coords)
     ds["message"] = ("h0_over_lc", np.array([c.attrs["message"] for c in curves], dtype=object), {"units": "1", "long_name": "how the continuation ended"})
+    ds["stop_reason"] = ("h0_over_lc", np.array([c.attrs["stop_reason"] for c in curves], dtype=object), {"units": "1", "long_name": "why the honest curve ends: " + ", ".join(STOP_REASONS) + " (docs/physics.md#range-of-validity)"})
     ds["n_vertices"] = ("h0_over_lc", np.array([c.sizes["vertex"] for c in curves], np.int32), {"units": "1", "long_name": "mesh vertices of this drop (the rest is padding)"})
     ds["n_triangles"] = ("h0_over_lc", np.array([c.sizes["triangle"] for c in curves], np.int32), {"units": "1", "long_name": "mesh triangles of this drop (the rest is padding)"})
     if shapes is not None:
         beta = np.array([float(shapes.beta.sel(h0_over_lc=h, method="nearest")) for h in h0])
         ds["beta"] = ("h0_over_lc", beta, {"units": "1", "long_name": "beta = z_c / h0 from the shape (Eq. 2)", "definition": shapes.attrs.get("beta_definition", "")})
-    keep = ("source", "stretch_definition", "length_unit", "stress_unit", "film_height_lc", "cell_radius_lc", "formulation")
+    keep = ("source", "stretch_definition", "length_unit", "stress_unit", "film_height_lc", "cell_radius_lc", "formulation",
+            "validity_rule", "cavitation_stress_G")
     ds.attrs.update({k: curves[0].attrs[k] for k in keep})
     ds.attrs["flag_meanings_status"] = STATUS_FLAG_MEANINGS
     ds.attrs["title"] = "Axisymmetric FEM stretch lambda(alpha) of the seed-drop family (paper Fig. 3)"

@@ -223,38 +223,54 @@ class NeoHookeanCell(SaddlePointNewton):
         (b = F F^T; at det F = 1 this is G b - p I): hydrostatic tension where positive."""
         return self._I1 / (3 * self._J) - self.p
 
-    def progress(self) -> dict:
-        """Cheap observables of the state for the job log (docs/physics.md#incompressibility).
+    def _sample_points(self):
+        """Where pointwise fields are sampled in every element, mapped once to all elements: the
+        order-4 quadrature points (where det F = 1 is tested) and three points near the corners
+        (where a quadratic det F peaks), with their reference coordinates (r, z)."""
+        import ngsolve as ng
 
-        J_mean_min, J_mean_max: the range of the elements' r-weighted means of det F (exactly 1 for
+        if getattr(self, "_samples", None) is None:
+            near = 0.02
+            points = [tuple(ip.point[:2]) for ip in ng.IntegrationRule(ng.TRIG, 4)]
+            points += [(near, near), (1 - 2 * near, near), (near, 1 - 2 * near)]
+            rule = ng.IntegrationRule(points=points, weights=[1.0] * len(points))
+            self._samples = self.cell.mesh.MapToAllElements(rule, ng.VOL)
+            self._sample_rz = np.asarray(ng.CF((ng.x, ng.y))(self._samples)).reshape(-1, 2)
+            self._element_moment = np.asarray(ng.Integrate(ng.x * ng.dx, self.cell.mesh, element_wise=True))
+        return self._samples
+
+    def validity(self) -> dict:
+        """Local observables of the state (docs/physics.md#range-of-validity), about 10 ms a call.
+
+        J_min, J_max: pointwise det F over the sample points of every element; J_mean_min,
+        J_mean_max: the range of the elements' r-weighted means of det F (exactly 1 for
         p2bubble_p1disc, whose pressure tests det F = 1 element by element); sigma_m_max: the
-        largest mean stress at the element centres (a lower bound of the pointwise maximum).
+        largest mean stress over the sample points (in G), at reference (sigma_m_r, sigma_m_z).
         """
         import ngsolve as ng
 
+        samples = self._sample_points()
+        values = np.asarray(ng.CF((self._J, self.mean_stress()))(samples)).reshape(-1, 2)
         mesh = self.cell.mesh
-        if getattr(self, "_centres", None) is None:
-            centre = ng.IntegrationRule(points=[(1 / 3, 1 / 3)], weights=[0.5])
-            self._centres = mesh.MapToAllElements(centre, ng.VOL)
-            self._element_moment = np.asarray(ng.Integrate(ng.x * ng.dx, mesh, element_wise=True))
         j_mean = np.asarray(ng.Integrate(self._J * ng.x * ng.dx, mesh, element_wise=True)) / self._element_moment
-        sigma_m = np.asarray(self.mean_stress()(self._centres)).ravel()
-        return dict(J_mean_min=float(j_mean.min()), J_mean_max=float(j_mean.max()), sigma_m_max=float(sigma_m.max()))
+        k = int(np.argmax(values[:, 1]))
+        return dict(
+            J_min=float(values[:, 0].min()), J_max=float(values[:, 0].max()),
+            J_mean_min=float(j_mean.min()), J_mean_max=float(j_mean.max()),
+            sigma_m_max=float(values[k, 1]), sigma_m_r=float(self._sample_rz[k, 0]), sigma_m_z=float(self._sample_rz[k, 1]),
+        )
 
-    def constrained_negative_eigenvalues(self, penalty: float = 1e4) -> int:
-        """Negative eigenvalues of the tangent on the constraint: 0 on a stable equilibrium.
+    def _constrained_tangent(self, penalty: float):
+        """The tangent on the constraint as a sparse displacement-sized matrix (Finsler's lemma).
 
         Finsler's lemma: the displacement Hessian A is positive definite on the kernel of the
         linearised constraint B iff A + rho B^T D^-1 B is, for rho large enough (D: the diagonal of
         the pressure mass matrix, so rho is in units of G). That matrix is displacement-sized and
-        sparse; its inertia comes from an LU without pivoting in SuperLU's symmetric mode (the
-        signs of diag U are those of an LDL^T). It assembles its own uncondensed tangent, so it
-        serves both elements, condensed or not, and leaves the Newton factorisation alone.
-        (docs/physics.md#tangent-inertia)
+        sparse. It assembles its own uncondensed tangent, so it serves both elements, condensed or
+        not, and leaves the Newton factorisation alone.
         """
         import ngsolve as ng
         import scipy.sparse as sp
-        import scipy.sparse.linalg as spl
 
         if getattr(self, "_stability_form", None) is None:
             self._stability_form = ng.BilinearForm(self.fes, symmetric=False)
@@ -272,9 +288,49 @@ class NeoHookeanCell(SaddlePointNewton):
         A = K[self._u_dofs][:, self._u_dofs]
         B = K[self._p_dofs][:, self._u_dofs]
         S = A + penalty * (B.T @ sp.diags(1.0 / self._p_mass) @ B)
-        lu = spl.splu((0.5 * (S + S.T)).tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+        return (0.5 * (S + S.T)).tocsc()
+
+    def constrained_negative_eigenvalues(self, penalty: float = 1e4) -> int:
+        """Negative eigenvalues of the tangent on the constraint: 0 on a stable equilibrium.
+
+        The inertia of the Finsler matrix (_constrained_tangent) from an LU without pivoting in
+        SuperLU's symmetric mode (the signs of diag U are those of an LDL^T), about 0.06 s on the
+        default mesh (docs/physics.md#tangent-inertia).
+        """
+        import scipy.sparse.linalg as spl
+
+        lu = spl.splu(self._constrained_tangent(penalty), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
                       options=dict(SymmetricMode=True))
         return int(np.sum(lu.U.diagonal() < 0))
+
+    def lowest_constrained_mode(self, penalty: float = 1e4):
+        """(mu, mode_r, mode_z): the lowest eigenvalue of the tangent on the constraint against the
+        r-weighted displacement mass (in G / l_c^2), and its mode at the mesh vertices scaled to a
+        largest |component| of 1.
+
+        Against the mass the eigenvalue is a property of the continuum (the plain matrix's lowest
+        eigenvalues belong to the smallest elements); it falls towards 0 where the equilibrium
+        approaches a loss of stability, and the mode is the shape the drop starts to buckle into.
+        Shift-invert Lanczos about 0 (scipy eigsh) on the Finsler matrix.
+        """
+        import ngsolve as ng
+        import scipy.sparse.linalg as spl
+
+        S = self._constrained_tangent(penalty)
+        if getattr(self, "_u_mass", None) is None:
+            (u, _), (v, _) = self.fes.TnT()
+            mass = ng.BilinearForm(self.fes)
+            mass += u * v * ng.x * ng.dx
+            mass.Assemble()
+            self._u_mass = _csr(mass.mat)[self._u_dofs][:, self._u_dofs].tocsc()
+        values, vectors = spl.eigsh(S, M=self._u_mass, k=1, sigma=0.0, which="LM")
+        mode = ng.GridFunction(self.fes)
+        mode.vec[:] = 0.0
+        mode.vec.FV().NumPy()[self._u_dofs] = vectors[:, 0]
+        r, z, _ = self.mesh_arrays()
+        shape = self._eval(mode.components[0], r, z)
+        shape /= np.nanmax(np.abs(shape))
+        return float(values[0]), shape[:, 0], shape[:, 1]
 
     # -- fields for Fig. 2B ---------------------------------------------------------------------
 

@@ -1,8 +1,10 @@
 """Fig. 3: stretch against dimensionless gravity for the family of drops.
 
 Rule figure_lambda_alpha, config key plotting.lambda_alpha. FEM curves lambda(alpha)
-(results/fem/lambda_alpha.nc, rtgel.fem.curves), one per seed drop, coloured by h0/l_c; points on
-a branch reached after a load maximum drawn as open markers; Eq. 3 with beta from the shape (the
+(results/fem/lambda_alpha.nc, rtgel.fem.curves), one per seed drop, coloured by h0/l_c, drawn only
+where the points are valid (docs/physics.md#range-of-validity), each with a cross where its root's
+mean stress passes the cavitation limit 5G/2 (alpha_cavitation); points on a branch reached after
+a load maximum drawn as open markers; Eq. 3 with beta from the shape (the
 reference drop h0 = l_c) dashed, its second-order expansion dotted; the shape family as an inset with
 a scale bar of l_c (results/shapes/shapes.nc, drawn by rtgel.plotting.shape_family); measured drops
 as markers with error bars when a measurement file is given (config figures.lambda_alpha.measured), and
@@ -50,11 +52,14 @@ def figure_data(fem: xr.Dataset, shapes: xr.Dataset | None, measured: pd.DataFra
                 drop_fits=()) -> FigureData:
     """lambda and status per drop and alpha, with Eq. 3 at each drop's beta (table). Drawn:
     past_limit_point (row by row with the table), the Eq. 3 curve and its expansion at the reference
-    beta (alpha_grid, eq3, expansion, beta, eq3_at_alpha_max), the shape profiles (None without
+    beta (alpha_grid, eq3, expansion, beta), the drops' alpha_cavitation (cavitation), the shape profiles (None without
     shapes), the measured points and the stretched-drop fits (drop_fits: their datasets; drawn as
     (label, points) pairs)."""
-    curves = fem[["stretch", "status", "past_limit_point"]].to_dataframe().reset_index()
+    columns = ["stretch", "status", "past_limit_point"] + (["valid"] if "valid" in fem else [])
+    curves = fem[columns].to_dataframe().reset_index()
     table = curves.drop(columns="past_limit_point")
+    if "valid" not in table:  # a dataset from before validity tracking: every converged point counts
+        table["valid"] = 1
     beta_of = dict(zip(fem.h0_over_lc.values, fem.beta.values))
     table["eq3_stretch"] = [float(model.stretch(a, beta_of[h])) for a, h in zip(table.alpha, table.h0_over_lc)]
     alpha_max = fem.alpha.values.max()
@@ -66,12 +71,26 @@ def figure_data(fem: xr.Dataset, shapes: xr.Dataset | None, measured: pd.DataFra
         "eq3": model.stretch(grid, beta),
         "expansion": model.stretch_expansion(grid, beta),
         "beta": beta,
-        "eq3_at_alpha_max": float(model.stretch(alpha_max, beta)),
         "shapes": None if shapes is None else profiles(shapes),
         "measured": measured,
         "drop_fits": [drop_fit_points(f) for f in drop_fits],
+        "cavitation": _cavitation_points(fem),
     }
     return FigureData(table, drawn)
+
+
+def _cavitation_points(fem: xr.Dataset) -> pd.DataFrame:
+    """(h0_over_lc, alpha_cavitation, stretch there) of the drops whose root passes 5G/2 (none in older datasets)."""
+    if "alpha_cavitation" not in fem:
+        return pd.DataFrame(columns=["h0_over_lc", "alpha", "stretch"])
+    rows = []
+    for h in fem.h0_over_lc.values:
+        a = float(fem.alpha_cavitation.sel(h0_over_lc=h))
+        curve = fem.stretch.sel(h0_over_lc=h)
+        ok = np.isfinite(curve.values)
+        if np.isfinite(a) and ok.any():
+            rows.append((float(h), a, float(np.interp(a, fem.alpha.values[ok], curve.values[ok]))))
+    return pd.DataFrame(rows, columns=["h0_over_lc", "alpha", "stretch"])
 
 
 def _draw_measured(ax, measured: pd.DataFrame, cmap, norm) -> None:
@@ -104,18 +123,24 @@ def plot(data: FigureData, plotting: dict):
         rows = (t.h0_over_lc == h).values
         alpha, lam = t.alpha.values[rows], t.stretch.values[rows]
         c = cmap(norm(h))
-        ok = t.status.values[rows] == 0
+        ok = (t.status.values[rows] == 0) & (t.valid.values[rows] == 1)
         ax.plot(alpha[ok], lam[ok], color=c, lw=1.0)
-        past = drawn["past_limit_point"][rows]
+        past = drawn["past_limit_point"][rows] & (t.valid.values[rows] == 1)
         if past.any():
             ax.plot(alpha[past], lam[past], ls="none", marker="o", ms=2, mfc="none", mec=c, mew=0.6)
+    cav = drawn["cavitation"]
+    if len(cav):
+        ax.scatter(cav.alpha, cav.stretch, c=cav.h0_over_lc, cmap=cmap, norm=norm, marker="x", s=12, lw=0.8, zorder=3)
+        ax.scatter([], [], c="0.3", marker="x", s=12, lw=0.8, label=r"root at $\sigma_m = 5G/2$")
     a, alpha_max = drawn["alpha_grid"], float(t.alpha.max())
     ax.plot(a, drawn["eq3"], "k--", lw=0.9, label=rf"Eq. 3, $\beta = {drawn['beta']:.3f}$")
     ax.plot(a, drawn["expansion"], "k:", lw=0.9, label="2nd order")
-    finite = np.isfinite(t.stretch.values)
-    top = float(np.nanmax(t.stretch.values[finite])) if finite.any() else 2.0
-    ax.set_ylim(0.9, 1.05 * max(top, drawn["eq3_at_alpha_max"]))
-    ax.set_xlim(0.0, alpha_max)
+    shown = np.isfinite(t.stretch.values) & (t.valid.values == 1)
+    # the axes end a little beyond the last valid FEM point: the model curves alone say nothing more
+    x_max = min(alpha_max, float(np.ceil(t.alpha.values[shown].max())) + 1.0) if shown.any() else alpha_max
+    top = float(np.nanmax(t.stretch.values[shown])) if shown.any() else 2.0
+    ax.set_ylim(0.9, 1.05 * max(top, float(np.interp(x_max, a, drawn["eq3"]))))
+    ax.set_xlim(0.0, x_max)
     ax.set_xlabel(r"$\alpha = \rho g_\mathrm{eff} h_0 / G$")
     ax.set_ylabel(r"$\lambda = h / h_0$")
     measured = drawn["measured"]

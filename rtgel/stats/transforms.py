@@ -182,12 +182,18 @@ class SurfaceTransform:
 
 
 def fem_stretch_table(ds):
-    """(h0_over_lc, alpha, lam) from the FEM family dataset, lam NaN where the point did not converge.
+    """(h0_over_lc, alpha, lam) from the FEM family dataset, lam NaN where the point is not usable.
 
-    The dataset's variables ``stretch`` and ``status`` over (h0_over_lc, alpha), as the FEM curve
-    datasets write them; only status-converged points enter (not_reached and past_limit_point do not).
+    The dataset's variables ``stretch``, ``status`` and ``valid`` over (h0_over_lc, alpha), as the FEM
+    curve datasets write them; only status-converged points enter (not_reached and past_limit_point
+    do not), and of those only the valid ones (docs/physics.md#range-of-validity; a dataset written
+    before validity tracking has no ``valid``, and then every converged point enters), each curve
+    up to its first point that is not.
     """
     lam = np.array(ds["stretch"].transpose("h0_over_lc", "alpha").values, dtype=float)
-    converged = ds["status"].transpose("h0_over_lc", "alpha").values == STATUS_CONVERGED
-    lam = np.where(converged, lam, np.nan)
+    usable = ds["status"].transpose("h0_over_lc", "alpha").values == STATUS_CONVERGED
+    if "valid" in ds:
+        usable &= ds["valid"].transpose("h0_over_lc", "alpha").values == 1
+    usable = np.cumprod(usable, axis=1).astype(bool)  # each curve up to its first unusable point
+    lam = np.where(usable, lam, np.nan)
     return np.asarray(ds["h0_over_lc"].values, float), np.asarray(ds["alpha"].values, float), lam

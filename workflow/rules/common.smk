@@ -108,6 +108,7 @@ FIGURE_NAMES = [
     "shape_family",
     "instability",
     "lambda_alpha",
+    "mean_stress",
     "drop_to_hair",
     "stretching",
     "hairs",

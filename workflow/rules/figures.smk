@@ -43,6 +43,19 @@ rule figure_lambda_alpha:
         "../../scripts/figure_lambda_alpha.py"
 
 
+rule figure_mean_stress:
+    input:
+        fem=FEM_DATASET,
+    output:
+        **figure_outputs("mean_stress"),
+    log:
+        f"{LOGS}/figure_mean_stress.log",
+    params:
+        plotting=figure_plotting("mean_stress"),
+    script:
+        "../../scripts/figure_mean_stress.py"
+
+
 rule figure_drop_to_hair:
     input:
         drops=f"{FEM_FIGURES}/drop_to_hair.nc",

@@ -207,6 +207,13 @@ properties:
           max_steps: {type: integer, minimum: 1}
           control: {enum: [tip, work]}
           max_descent: {$ref: "#/$defs/positive"}
+          j_factor: {type: number, exclusiveMinimum: 1, description: "valid points: every sampled det F in [1/j_factor, j_factor]"}
+          stop_at_invalid: {type: boolean}
+          cavitation_stress: {$ref: "#/$defs/positive"}
+          stability_every: {type: integer, minimum: 1}
+          stability_penalty: {$ref: "#/$defs/positive"}
+          bisect_tolerance: {$ref: "#/$defs/positive"}
+          critical_ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       newton:
         type: object
         description: overrides of rtgel.fem.newton.NewtonSettings (empty - its defaults)
