@@ -177,8 +177,9 @@ plotting:
     n_curves: 25
     h_over_lc_max: 6.0
     n_curve_points: 300
-  fem_vs_model:                   # Eq. 3 against the FEM surface for one hair set (Fig. 4D)
-    dataset: synthetic_fig4d_vps8
+  fem_vs_model:                   # Eq. 3 against the FEM surface for one hair set (Fig. 4B: the FEM surface
+                                  # reaches its alpha; 4C and 4D need it beyond its valid points)
+    dataset: synthetic_fig4b_vps8
     bins: 30
   drop_to_hair:                   # Fig. 1A
     scale_bar_mm: 1.0

@@ -33,9 +33,9 @@ wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
 ds.attrs["shape_key"] = key
 ds.attrs["beta"] = beta
 logging.info(
-    "%s: h0/l_c = %.6g, %s; max alpha reached %g, limit alpha %s, %d factorisations, %d elements; "
-    "%.2f s wall, %.2f s CPU",
-    key, h0, ds.attrs["message"], float(ds.max_alpha_reached), float(ds.limit_alpha),
-    int(ds.factorisations_total), int(ds.n_elements), wall, cpu,
+    "%s: h0/l_c = %.6g, %s; %s at alpha %.4g, max alpha reached %g, limit alpha %s, %d factorisations, "
+    "%d elements; %.2f s wall, %.2f s CPU",
+    key, h0, ds.attrs["message"], ds.attrs["stop_reason"], float(ds.alpha_stop), float(ds.max_alpha_reached),
+    float(ds.limit_alpha), int(ds.factorisations_total), int(ds.n_elements), wall, cpu,
 )
 write_dataset(ds, snakemake.output[0], rule="fem", params={"fem": cfg, "key": key})

@@ -162,3 +162,23 @@ def test_the_problem_reports_the_stress_free_state_exactly():
     v = problem.validity()
     assert v["J_min"] == pytest.approx(1.0, abs=1e-12) and v["J_max"] == pytest.approx(1.0, abs=1e-12)
     assert abs(v["sigma_m_max"]) < 1e-9
+
+
+def test_fem_surface_uses_each_curve_up_to_its_first_unusable_point():
+    """Reference: the rule of rtgel.stats.fem_stretch_table. Points not valid, not converged or past
+    a limit point are left out, and so is everything after the first such point of a curve."""
+    import xarray as xr
+
+    from rtgel.stats import fem_stretch_table
+
+    alpha = np.arange(5.0)
+    stretch = np.array([[1.0, 1.1, 1.2, 1.3, 1.4], [1.0, 1.2, 1.4, 1.6, 1.8]])
+    status = np.array([[0, 0, 0, 0, 0], [0, 0, 2, 0, 0]])
+    valid = np.array([[1, 1, 0, 1, 1], [1, 1, 1, 1, 1]])
+    dims = ("h0_over_lc", "alpha")
+    ds = xr.Dataset({"stretch": (dims, stretch), "status": (dims, status), "valid": (dims, valid)},
+                    coords={"h0_over_lc": [0.5, 1.0], "alpha": alpha})
+    _, _, lam = fem_stretch_table(ds)
+    np.testing.assert_array_equal(np.isfinite(lam), [[1, 1, 0, 0, 0], [1, 1, 0, 0, 0]])
+    _, _, old = fem_stretch_table(ds.drop_vars("valid"))  # before validity tracking: converged points
+    np.testing.assert_array_equal(np.isfinite(old), [[1, 1, 1, 1, 1], [1, 1, 0, 0, 0]])

@@ -26,6 +26,7 @@ WIDTH_COLUMNS = {
     "shape_family": 1.0,
     "instability": 2.0,
     "lambda_alpha": 1.0,
+    "mean_stress": 1.0,
     "drop_to_hair": 1.0,
     "stretching": 2.0,
     "hairs": 2.0 / 1.3,

@@ -18,7 +18,7 @@ from rtgel.config import experiment_params, settings_from_config
 from rtgel.fem.curves import collect_curves, solve_drop
 from rtgel.fem.figure_drops import stepped_drops, stretched_drops
 from rtgel.plotting import drop_to_hair, evolution, fem_vs_model, hairs, instability as instability_figure
-from rtgel.plotting import lambda_alpha, shape_family, stretching, style
+from rtgel.plotting import lambda_alpha, mean_stress, shape_family, stretching, style
 from rtgel.plotting.common import stored_cut
 
 CFG = tiny_config()
@@ -102,6 +102,37 @@ def test_lambda_alpha_draws_the_fem_curves(fem, shapes):
     fig = lambda_alpha.plot(data, plotting_of("lambda_alpha"))
     drawn = {round(float(v), 12) for line in lines_of(fig) for v in np.asarray(line.get_ydata(), float)}
     assert round(float(t["stretch"].max()), 12) in drawn
+    style.plt.close(fig)
+
+
+def test_lambda_alpha_leaves_out_points_that_are_not_valid(fem, shapes):
+    """Reference: the dataset's valid flag. A point marked not valid is not drawn as FEM curve,
+    and a drop's alpha_cavitation is marked on its curve at the interpolated stretch."""
+    h = float(fem.h0_over_lc.values[0])
+    edited = fem.copy(deep=True)
+    edited["valid"].loc[dict(h0_over_lc=h, alpha=2.0)] = 0
+    edited["alpha_cavitation"].loc[dict(h0_over_lc=h)] = 1.5
+    data = lambda_alpha.figure_data(edited, shapes, None, plotting_of("lambda_alpha"))
+    fig = lambda_alpha.plot(data, plotting_of("lambda_alpha"))
+    left_out = float(fem.stretch.sel(h0_over_lc=h, alpha=2.0))
+    drawn = {round(float(v), 12) for line in lines_of(fig) for v in np.asarray(line.get_ydata(), float)}
+    assert round(left_out, 12) not in drawn
+    cav = data.drawn["cavitation"]
+    want = np.interp(1.5, fem.alpha.values, fem.stretch.sel(h0_over_lc=h).values)
+    assert len(cav) == 1 and cav.stretch.iloc[0] == pytest.approx(want, rel=1e-12)
+    style.plt.close(fig)
+
+
+def test_mean_stress_draws_the_dataset_and_the_cavitation_limit(fem):
+    """Reference: the FEM dataset's sigma_m_max per drop and alpha, and Ball's 5G/2."""
+    data = mean_stress.figure_data(fem, plotting_of("mean_stress"))
+    t = data.table
+    for h in fem.h0_over_lc.values:
+        got = t[np.isclose(t["h0_over_lc"], h)].sort_values("alpha")["sigma_m_max"].values
+        assert np.allclose(got, fem.sigma_m_max.sel(h0_over_lc=h).values, equal_nan=True)
+    fig = mean_stress.plot(data, plotting_of("mean_stress"))
+    horizontal = [line for line in lines_of(fig) if len(set(np.asarray(line.get_ydata(), float))) == 1]
+    assert any(np.asarray(line.get_ydata(), float)[0] == 2.5 for line in horizontal)
     style.plt.close(fig)
 
 

@@ -1,4 +1,4 @@
-"""Beyond the paper: the hair distribution of one pattern (Fig. 4D) fitted with Eq. 3 and with the FEM.
+"""Beyond the paper: the hair distribution of one pattern (Fig. 4B by default) fitted with Eq. 3 and with the FEM.
 
 The two maximum-likelihood fits of rule fit_G (Eq. 4 with the closed-form stretch of Eq. 3, and with
 the FEM stretch surface lambda(h0/l_c, alpha)), over the histogram of the hair heights, with the
@@ -48,8 +48,8 @@ def _fit_lines(table: pd.DataFrame, drawn: dict, ax) -> list[str]:
             continue
         a, lo, hi, G = drawn["fits"][key]
         if not np.isfinite(a) or not np.isfinite(m.y).any():
-            # the FEM curves stop (converged alpha) before the stretch the largest hair needs
-            lines.append(f"{label}: no fit (the FEM curves do not reach\nthe stretch of the largest hair; fit.fem_extrapolate)")
+            # the FEM curves' valid points end before the stretch the pattern needs
+            lines.append(f"{label}: no fit (the valid FEM points do not reach\nthe stretch this pattern needs; fit.fem_extrapolate)")
             continue
         ax.plot(m.x, m.y, color=color, ls=ls, lw=1.3, label=f"Eq. 4 with {label}")
         lines.append(rf"{label}: $\tilde\alpha = {a:.2f}$ [{lo:.2f}, {hi:.2f}], $G = {G:.1f}$ Pa")

@@ -33,7 +33,7 @@ def figure_data(fem: xr.Dataset, plotting: dict) -> FigureData:
 
 
 def plot(data: FigureData, plotting: dict):
-    """One axes, log sigma_m over alpha: a line per drop coloured by h0/l_c, the 5G/2 line, alpha = 8."""
+    """One axes, sigma_m over alpha: a line per drop coloured by h0/l_c, the 5G/2 line, alpha = 8."""
     t, drawn = data.table, data.drawn
     fig, ax = style.figure(plotting, aspect=0.75)
     cmap = style.plt.get_cmap(plotting["colormap"])
@@ -43,20 +43,24 @@ def plot(data: FigureData, plotting: dict):
         d = t[(t.h0_over_lc == h) & (t.status == 0)]
         c = cmap(norm(h))
         valid = d.valid.values == 1
+        # the dashed part starts at the last valid point, so that one invalid point still shows
+        beyond = ~valid | np.append(~valid[1:], False)
         ax.plot(d.alpha.values, np.where(valid, d.sigma_m_max.values, np.nan), color=c, lw=1.0)
-        ax.plot(d.alpha.values, np.where(valid, np.nan, d.sigma_m_max.values), color=c, lw=0.6, ls="--")
+        ax.plot(d.alpha.values, np.where(beyond, d.sigma_m_max.values, np.nan), color=c, lw=0.6, ls="--")
     s_cav = drawn["cavitation_stress"]
     ax.axhline(s_cav, color="k", lw=0.8, ls=":", label=rf"cavitation limit $\sigma_m = {s_cav:g}\,G$")
     ax.axvline(PAPER_VOIDS_ALPHA, color="0.5", lw=0.8, ls="-.", label=r"voids seen at the root (paper)")
     a_cav = np.array([a for a in drawn["alpha_cavitation"].values() if np.isfinite(a)])
     if a_cav.size:
         ax.axvspan(a_cav.min(), a_cav.max(), color="0.85", lw=0, zorder=0, label=r"$\alpha_\mathrm{cav}$ of the drops")
-    ax.set_yscale("log")
-    ax.set_xlim(0.0, float(t.alpha.max()))
+    solved = t.status.values == 0
+    x_max = float(np.ceil(t.alpha.values[solved].max())) + 1.0 if solved.any() else float(t.alpha.max())
+    ax.set_xlim(0.0, min(x_max, float(t.alpha.max())))
+    ax.set_ylim(0.0, None)
     ax.set_xlabel(r"$\alpha = \rho g_\mathrm{eff} h_0 / G$")
     ax.set_ylabel(r"largest mean stress $\sigma_m / G$")
     ax.plot([], [], color="0.3", lw=1.0, label="FEM, valid")
     ax.plot([], [], color="0.3", lw=0.6, ls="--", label="FEM, not valid")
-    ax.legend(loc="lower right", frameon=False)
+    ax.legend(loc="upper left", frameon=False)
     fig.colorbar(style.plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label=r"$h_0/\ell_c$")
     return fig

@@ -75,7 +75,8 @@ class RobustFit:
     @classmethod
     def failed(cls, *, n, level, transform, cut, mu, sigma, measurement_error, contamination, error_floor, method, n_drops):
         """The fit of a pattern no alpha~ within the bounds can produce (the transform's range ends below
-        them): every estimate NaN, log-likelihood -inf (as rtgel.stats.AlphaTildeFit.failed)."""
+        them, or the likelihood still rises where it ends): every estimate NaN, log-likelihood -inf
+        (as rtgel.stats.AlphaTildeFit.failed)."""
         nan = float("nan")
         return cls(
             alpha_tilde=nan, ci_low=nan, ci_high=nan, level=level, loglik=-np.inf, aic=np.inf, n=n,
@@ -285,15 +286,24 @@ def _within_transform(transform, cut, bounds):
 
 def _fit_or_fail(y, transform, cut, mu, sigma, measurement_error, contamination, error_floor, level, bounds, drops=None):
     transform = _transform_or_eq3(transform)
-    bounds = _within_transform(transform, cut, bounds)
+    within = _within_transform(transform, cut, bounds)
     method = "fixed" if drops is None else "joint"
-    if not bounds[0] < bounds[1]:
+
+    def failed():
         return RobustFit.failed(
             n=np.size(y), level=level, transform=transform.describe(), cut=cut, mu=mu, sigma=sigma, measurement_error=measurement_error,
             contamination=contamination, error_floor=error_floor, method=method, n_drops=0 if drops is None else np.size(drops),
         )
+
+    if not within[0] < within[1]:
+        return failed()
     L, P, a0 = _setup(y, transform, cut, mu, sigma, measurement_error, contamination, error_floor, drops)
-    return _fit(L, P, min(max(a0, bounds[0]), bounds[1]), level, bounds, method)
+    fit = _fit(L, P, min(max(a0, within[0]), within[1]), level, within, method)
+    # an estimate pressed against the end of the transform's range (the FEM surface's valid points)
+    # is no estimate: the pattern needs the surface further than it goes
+    if within[1] < float(bounds[1]) and fit.alpha_tilde >= within[1] * (1 - 1e-6):
+        return failed()
+    return fit
 
 
 def fit_alpha_tilde_robust(
