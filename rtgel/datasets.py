@@ -8,7 +8,8 @@ on every variable and coordinate; the builder gives a global `title`; the writer
 rule, a hash of the parameters it was given and the versions of the packages involved. No timestamps
 anywhere, so identical inputs give identical files. Integers are stored as the 32-bit (or smaller)
 types CF-1.8 allows, coordinates without `_FillValue`. Files are written atomically: to a temporary
-name in the same folder, then renamed, so an interrupted job never leaves a file that looks complete.
+name in the same folder, then renamed, so an interrupted job never leaves a file that looks complete;
+the temporary is removed on any error, and created with the permissions the umask gives.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import hashlib
 import json
 import os
 import platform
-import tempfile
+import secrets
 from importlib import metadata
 from pathlib import Path
 
@@ -108,28 +109,74 @@ def check_metadata(ds: xr.Dataset) -> None:
         raise ValueError("dataset variables without CF metadata: " + ", ".join(missing))
 
 
+#: Suffix of the temporary a file is written under before its rename: `.<name>.<random>.part`,
+#: hidden beside the file so that no glob, archive or rule takes it for a result (rtgel.runs
+#: removes those a killed run left behind).
+TEMPORARY_SUFFIX = ".part"
+
+
+def is_temporary(path) -> bool:
+    """True for the name of an atomic write's temporary (`.<name>.<random>.part`)."""
+    name = Path(path).name
+    return name.startswith(".") and name.endswith(TEMPORARY_SUFFIX)
+
+
 def atomic_path(path):
     """A context manager yielding a temporary path beside `path`, renamed onto it on success."""
-    return _AtomicPath(Path(path))
+    return _AtomicPaths([Path(path)], single=True)
 
 
-class _AtomicPath:
-    def __init__(self, path: Path):
-        self.path = path
+def atomic_paths(*paths):
+    """A context manager yielding one temporary path per file of `paths`; on success all are renamed
+    onto their files, one after the other, only once every one was written (so a job with several
+    outputs, a figure's PDF, PNG and table, commits them together)."""
+    return _AtomicPaths([Path(p) for p in paths], single=False)
 
-    def __enter__(self) -> Path:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".part", dir=self.path.parent)
-        os.close(fd)
-        self.tmp = Path(tmp)
-        return self.tmp
+
+def _create_temporary(path: Path) -> Path:
+    """An empty temporary beside `path` with the permissions the umask gives a new file (as open()
+    does; mkstemp's 0600 would hide results from the group on a shared machine)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    while True:
+        tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}{TEMPORARY_SUFFIX}")
+        try:
+            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+            return tmp
+        except FileExistsError:  # another write of the same file chose the same name: draw again
+            continue
+
+
+class _AtomicPaths:
+    """Temporaries that become `paths` on success and are removed on any error or interruption
+    (KeyboardInterrupt included); a killed process leaves them for rtgel.runs to remove."""
+
+    def __init__(self, paths: list[Path], single: bool):
+        self.paths, self.single, self.temporaries = paths, single, []
+
+    def __enter__(self):
+        try:
+            for path in self.paths:
+                self.temporaries.append(_create_temporary(path))
+        except BaseException:
+            self._remove()
+            raise
+        return self.temporaries[0] if self.single else tuple(self.temporaries)
 
     def __exit__(self, exc_type, exc, tb):
-        if exc_type is None:
-            os.replace(self.tmp, self.path)
-        else:
-            self.tmp.unlink(missing_ok=True)
+        if exc_type is not None:
+            self._remove()
+            return False
+        try:
+            for tmp, path in zip(self.temporaries, self.paths):
+                os.replace(tmp, path)
+        except BaseException:
+            self._remove()
+            raise
         return False
+
+    def _remove(self) -> None:
+        for tmp in self.temporaries:
+            tmp.unlink(missing_ok=True)
 
 
 #: Integer types CF-1.8 allows (section 2.2: byte, short, int); other integers are stored as int32.

@@ -2,9 +2,7 @@
 
 from rtgel.datasets import read_dataset
 from rtgel.plotting import drop_to_hair, style
-from rtgel.plotting.common import write_table
 
 plotting = snakemake.params.plotting
 data = drop_to_hair.figure_data(read_dataset(snakemake.input.drops), plotting)
-write_table(data.table, snakemake.output.data)
-style.save(drop_to_hair.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])
+style.save(drop_to_hair.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"], data.table, snakemake.output.data)

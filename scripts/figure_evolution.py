@@ -2,10 +2,8 @@
 
 from rtgel.datasets import read_dataset
 from rtgel.plotting import evolution, style
-from rtgel.plotting.common import write_table
 
 p = snakemake.params
 initial = read_dataset(snakemake.input.initial)
 data = evolution.figure_data(initial, read_dataset(snakemake.input.beta), p.beta_source, p.beta_value, p.plotting)
-write_table(data.table, snakemake.output.data)
-style.save(evolution.plot(data, p.plotting), snakemake.output.pdf, snakemake.output.png, p.plotting["dpi"])
+style.save(evolution.plot(data, p.plotting), snakemake.output.pdf, snakemake.output.png, p.plotting["dpi"], data.table, snakemake.output.data)

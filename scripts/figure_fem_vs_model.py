@@ -2,9 +2,7 @@
 
 from rtgel.datasets import read_dataset
 from rtgel.plotting import fem_vs_model, style
-from rtgel.plotting.common import write_table
 
 plotting = snakemake.params.plotting
 data = fem_vs_model.figure_data(read_dataset(snakemake.input.fit), plotting)
-write_table(data.table, snakemake.output.data)
-style.save(fem_vs_model.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])
+style.save(fem_vs_model.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"], data.table, snakemake.output.data)

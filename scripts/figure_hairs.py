@@ -2,10 +2,8 @@
 
 from rtgel.datasets import read_dataset
 from rtgel.plotting import hairs, style
-from rtgel.plotting.common import write_table
 
 plotting = snakemake.params.plotting
 initial = read_dataset(snakemake.input.initial)
 data = hairs.figure_data(initial, [read_dataset(p) for p in snakemake.input.hairs], plotting)
-write_table(data.table, snakemake.output.data)
-style.save(hairs.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])
+style.save(hairs.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"], data.table, snakemake.output.data)

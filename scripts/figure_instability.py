@@ -2,9 +2,7 @@
 
 from rtgel.datasets import read_dataset
 from rtgel.plotting import instability, style
-from rtgel.plotting.common import write_table
 
 plotting = snakemake.params.plotting
 data = instability.figure_data(read_dataset(snakemake.input.sweep), plotting)
-write_table(data.table, snakemake.output.data)
-style.save(instability.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])
+style.save(instability.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"], data.table, snakemake.output.data)

@@ -2,9 +2,7 @@
 
 from rtgel.datasets import read_dataset
 from rtgel.plotting import shape_family, style
-from rtgel.plotting.common import write_table
 
 plotting = snakemake.params.plotting
 data = shape_family.figure_data(read_dataset(snakemake.input.shapes), plotting)
-write_table(data.table, snakemake.output.data)
-style.save(shape_family.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])
+style.save(shape_family.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"], data.table, snakemake.output.data)

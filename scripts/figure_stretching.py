@@ -2,10 +2,8 @@
 
 from rtgel.datasets import read_dataset
 from rtgel.plotting import stretching, style
-from rtgel.plotting.common import write_table
 
 plotting = snakemake.params.plotting
 measured = stretching.read_measured(snakemake.input.measured[0]) if snakemake.input.measured else None
 data = stretching.figure_data(read_dataset(snakemake.input.drops), measured, plotting)
-write_table(data.table, snakemake.output.data)
-style.save(stretching.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])
+style.save(stretching.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"], data.table, snakemake.output.data)

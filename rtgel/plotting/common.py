@@ -29,10 +29,15 @@ class FigureData:
     drawn: dict = field(default_factory=dict)
 
 
+def table_to_csv(table: pd.DataFrame, path) -> None:
+    """The figure's table as CSV with 8 significant digits (straight to `path`: callers write atomically)."""
+    table.to_csv(path, index=False, float_format="%.8g")
+
+
 def write_table(table: pd.DataFrame, path) -> None:
-    """The figure's table as CSV, atomically, with 8 significant digits."""
+    """The figure's table as CSV, atomically."""
     with atomic_path(path) as tmp:
-        table.to_csv(tmp, index=False, float_format="%.8g")
+        table_to_csv(table, tmp)
 
 
 def read_measured(path, columns) -> pd.DataFrame:

@@ -8,7 +8,8 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ..datasets import atomic_path  # noqa: E402
+from ..datasets import atomic_paths  # noqa: E402
+from .common import table_to_csv  # noqa: E402
 
 #: Matplotlib settings readable at the width of one journal column.
 RC = {
@@ -43,12 +44,16 @@ def figure(plotting: dict, aspect: float = 0.75, width_columns: float = 1.0, **k
     return plt.subplots(figsize=(width, aspect * width), **kwargs)
 
 
-def save(fig, pdf_path, png_path, dpi: int) -> None:
-    """Write the figure as PDF and PNG, each atomically, without timestamps, then close it."""
-    with atomic_path(pdf_path) as tmp:
-        fig.savefig(tmp, format="pdf", metadata={"CreationDate": None, "ModDate": None})
-    with atomic_path(png_path) as tmp:
-        fig.savefig(tmp, format="png", dpi=dpi, metadata={"Software": None})
+def save(fig, pdf_path, png_path, dpi: int, table=None, table_path=None) -> None:
+    """Write the figure as PDF and PNG without timestamps, and its `table` (the figure's data) as CSV
+    at `table_path`, then close it. All files are written under temporary names and renamed together
+    at the end, so an interrupted job leaves no PDF without its PNG and table."""
+    paths = [pdf_path, png_path] + ([table_path] if table is not None else [])
+    with atomic_paths(*paths) as temporaries:
+        fig.savefig(temporaries[0], format="pdf", metadata={"CreationDate": None, "ModDate": None})
+        fig.savefig(temporaries[1], format="png", dpi=dpi, metadata={"Software": None})
+        if table is not None:
+            table_to_csv(table, temporaries[2])
     plt.close(fig)
 
 
