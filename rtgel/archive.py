@@ -395,4 +395,6 @@ def load_result_set(source) -> ResultSet:
                     datasets[rel] = _load(rel, tar.extractfile(member).read())
                 except Exception as exc:  # noqa: BLE001
                     raise ArchiveError(f"{source}: member {member.name} cannot be read as a dataset: {exc}") from exc
+    if not datasets:
+        raise ArchiveError(f"{source}: no datasets (*.nc, *.csv) under {prefix} in the archive")
     return ResultSet(str(source), datasets, check.manifest)

@@ -25,28 +25,63 @@ DEFAULT_ATOL = 1e-10
 
 
 
+def check_tolerance(value, name: str) -> float:
+    """`value` as a tolerance: a finite number >= 0 (ValueError naming `name` otherwise).
+
+    A negative tolerance would fail identical values, an infinite or NaN one pass anything.
+    """
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: a tolerance must be a number, got {value!r}") from None
+    if isinstance(value, bool) or not math.isfinite(number) or number < 0:
+        raise ValueError(f"{name}: a tolerance must be a finite number >= 0, got {value!r}")
+    return number
+
+
 @dataclass
 class Tolerances:
-    """|a - b| <= atol + rtol * max(|a|, |b|) passes; `variables` overrides per variable."""
+    """|a - b| <= atol + rtol * max(|a|, |b|) passes; `variables` overrides per variable.
+
+    Every tolerance is checked finite and >= 0 on construction (ValueError naming it).
+    """
 
     rtol: float = DEFAULT_RTOL
     atol: float = DEFAULT_ATOL
     variables: dict = field(default_factory=dict)
+    #: Where the tolerances come from, named in errors (e.g. "config.yaml: archive.compare").
+    source: str = "archive.compare"
+
+    def __post_init__(self):
+        self.rtol = check_tolerance(self.rtol, f"{self.source}.rtol")
+        self.atol = check_tolerance(self.atol, f"{self.source}.atol")
+        if not isinstance(self.variables, dict):
+            raise ValueError(f"{self.source}.variables: must map variable names to {{rtol, atol}}, got {self.variables!r}")
+        checked = {}
+        for name, entry in self.variables.items():
+            where = f"{self.source}.variables.{name}"
+            if not isinstance(entry, dict) or not entry or set(entry) - {"rtol", "atol"}:
+                raise ValueError(f"{where}: must be a mapping of rtol and/or atol, got {entry!r}")
+            checked[str(name)] = {key: check_tolerance(v, f"{where}.{key}") for key, v in entry.items()}
+        self.variables = checked
 
     @classmethod
-    def from_config(cls, section: dict | None, rtol=None, atol=None) -> "Tolerances":
+    def from_config(cls, section: dict | None, rtol=None, atol=None, source="archive.compare") -> "Tolerances":
         """From a config's archive.compare section; `rtol`/`atol` (the command line) override it."""
         section = section or {}
+        if not isinstance(section, dict):
+            raise ValueError(f"{source}: must be a mapping of rtol, atol and variables, got {section!r}")
         return cls(
-            rtol=float(rtol if rtol is not None else section.get("rtol", DEFAULT_RTOL)),
-            atol=float(atol if atol is not None else section.get("atol", DEFAULT_ATOL)),
-            variables=dict(section.get("variables") or {}),
+            rtol=rtol if rtol is not None else section.get("rtol", DEFAULT_RTOL),
+            atol=atol if atol is not None else section.get("atol", DEFAULT_ATOL),
+            variables=section.get("variables") or {},
+            source=source,
         )
 
     def for_variable(self, dataset: str, variable: str) -> tuple[float, float]:
         """Tolerances of one variable: an entry 'dataset:variable' wins over 'variable'."""
         entry = self.variables.get(f"{dataset}:{variable}", self.variables.get(variable, {}))
-        return float(entry.get("rtol", self.rtol)), float(entry.get("atol", self.atol))
+        return entry.get("rtol", self.rtol), entry.get("atol", self.atol)
 
 
 @dataclass

@@ -1,7 +1,10 @@
 """`python -m rtgel verify ARCHIVE...` and `python -m rtgel compare A B` (rtgel.archive, rtgel.compare).
 
 verify exits 0 if every checksum and the manifest agree, 1 otherwise (naming each bad member).
-compare exits 0 if A and B agree within tolerance, 1 if they differ, 2 if one cannot be read.
+compare exits 0 if A and B agree within tolerance, 1 if they differ, and 2 whenever it could not
+compare them: a side missing, unreadable, not verifying or holding no dataset, a tolerance option
+that is not a finite number >= 0, or a tolerance config that cannot be read (named). Exit 1 thus
+always means a finished comparison that found differences.
 """
 
 from __future__ import annotations
@@ -11,7 +14,7 @@ import sys
 from pathlib import Path
 
 from ..archive import ArchiveError, verify_archive
-from ..compare import DEFAULT_ATOL, DEFAULT_RTOL, Tolerances, compare
+from ..compare import DEFAULT_ATOL, DEFAULT_RTOL, Tolerances, check_tolerance, compare
 from ..datasets import atomic_path
 
 EXIT_OK, EXIT_DIFFERENT, EXIT_ERROR = 0, 1, 2
@@ -46,8 +49,8 @@ def run_verify(args) -> int:
 def add_compare_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("a", metavar="A", help="an archive (.tar.gz) or a results folder")
     parser.add_argument("b", metavar="B", help="an archive (.tar.gz) or a results folder")
-    parser.add_argument("--rtol", type=float, help=f"relative tolerance (default: config, else {DEFAULT_RTOL:g})")
-    parser.add_argument("--atol", type=float, help=f"absolute tolerance (default: config, else {DEFAULT_ATOL:g})")
+    parser.add_argument("--rtol", type=_tolerance, help=f"relative tolerance (default: config, else {DEFAULT_RTOL:g})")
+    parser.add_argument("--atol", type=_tolerance, help=f"absolute tolerance (default: config, else {DEFAULT_ATOL:g})")
     parser.add_argument(
         "--config",
         help="config file whose archive.compare section gives the tolerances (default: ./config.yaml if present)",
@@ -56,30 +59,67 @@ def add_compare_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", help="write the report to this file instead of standard output")
 
 
+def _tolerance(text: str) -> float:
+    """A --rtol/--atol value: argparse names the option and exits 2 if it is not a finite number >= 0."""
+    try:
+        return check_tolerance(text, "value")
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("value: ")) from None
+
+
 def _config_tolerances(path) -> dict | None:
+    """The archive.compare section of the YAML file `path` (None if it has none); ValueError naming
+    the file if it cannot be read as a YAML mapping."""
     import yaml
 
-    with open(path) as f:
-        cfg = yaml.safe_load(f) or {}
+    try:
+        with open(path) as f:
+            cfg = yaml.safe_load(f)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise ValueError(f"{path}: cannot read the tolerances (archive.compare) from it: {exc}") from None
+    if cfg is None:
+        return None
+    if not isinstance(cfg, dict) or not isinstance(cfg.get("archive") or {}, dict):
+        raise ValueError(f"{path}: not a config (a YAML mapping with an archive.compare section)")
     return (cfg.get("archive") or {}).get("compare")
 
 
-def run_compare(args) -> int:
-    """Compare `args.a` with `args.b`: exit 0 if they agree within tolerance, 1 if not, 2 on errors."""
+def _tolerances(args) -> Tolerances:
+    """The tolerances: --config FILE (or ./config.yaml, if present) overridden by --rtol/--atol."""
+    config_path = args.config or ("config.yaml" if Path("config.yaml").is_file() else None)
+    if config_path is None:
+        return Tolerances.from_config(None, rtol=args.rtol, atol=args.atol)
     try:
-        config_path = args.config or ("config.yaml" if Path("config.yaml").is_file() else None)
-        section = _config_tolerances(config_path) if config_path else None
-        tol = Tolerances.from_config(section, rtol=args.rtol, atol=args.atol)
+        section = _config_tolerances(config_path)
+    except ValueError as exc:
+        if args.config:
+            raise
+        raise ValueError(f"{exc}\n(./config.yaml is read because it is in the current folder; --config FILE names another)") from None
+    return Tolerances.from_config(section, rtol=args.rtol, atol=args.atol, source=f"{config_path}: archive.compare")
+
+
+def run_compare(args) -> int:
+    """Compare `args.a` with `args.b`: exit 0 if they agree within tolerance, 1 if not, 2 if they
+    could not be compared (whatever the reason: exit 1 must only ever mean "they differ")."""
+    try:
+        tol = _tolerances(args)
         rows, md, table = compare(args.a, args.b, tol)
-    except (ArchiveError, OSError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
+    except (ArchiveError, OSError, ValueError) as exc:
+        print(f"error: cannot compare: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except Exception as exc:  # noqa: BLE001 - an unforeseen failure is still "could not compare", never "differ"
+        print(f"error: cannot compare {args.a} with {args.b}: {type(exc).__name__}: {exc}", file=sys.stderr)
         return EXIT_ERROR
     report = md if args.format == "md" else table
-    if args.output:
-        with atomic_path(args.output) as tmp:
-            Path(tmp).write_text(report)
-    else:
-        sys.stdout.write(report)
+    try:
+        if args.output:
+            with atomic_path(args.output) as tmp:
+                Path(tmp).write_text(report)
+        else:
+            sys.stdout.write(report)
+    except OSError as exc:
+        print(f"error: cannot write the report: {exc}", file=sys.stderr)
+        return EXIT_ERROR
     return EXIT_OK if all(r.ok for r in rows) else EXIT_DIFFERENT
 
 
