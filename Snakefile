@@ -2,7 +2,11 @@
 # `snakemake figures` (the default target) renders every figure from scratch, with the table of
 # fitted numbers; `snakemake all` adds the instability table and the archive of the run's datasets.
 
+import sys
+
 from snakemake.utils import min_version, validate
+
+from rtgel.runs import claim_workdir
 
 min_version("9.0")
 
@@ -19,6 +23,12 @@ include: "workflow/rules/fem.smk"
 include: "workflow/rules/fit.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/archive.smk"
+
+
+# The locks and temporaries of a killed run go before this run takes its own (rtgel.runs).
+if workflow.is_main_process:
+    for leftover in claim_workdir(RESULTS):
+        print(f"removed {leftover}, left by a run that was killed", file=sys.stderr)
 
 
 rule figures:

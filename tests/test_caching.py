@@ -192,6 +192,7 @@ def test_job_killed_mid_write_leaves_nothing_complete_and_next_run_recovers(tmp_
     rerun = run_snakemake(tmp_path, tiny, "results/shapes/shapes.nc")
     assert planned(rerun) == {"shapes": 1}
     assert read_dataset(target).attrs["generating_rule"] == "shapes"
+    assert sorted(p.name for p in target.parent.iterdir()) == ["shapes.nc"]  # the killed write's temporary is gone
 
 
 def test_atomic_write_that_raises_leaves_nothing(tmp_path):

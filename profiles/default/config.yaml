@@ -2,3 +2,5 @@
 cores: all
 printshellcmds: true
 rerun-triggers: [mtime, params, input, software-env, code]
+# a job an interruption left incomplete (its outputs marked so) is rerun, not refused
+rerun-incomplete: true

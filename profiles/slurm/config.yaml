@@ -7,6 +7,8 @@ executor: slurm
 jobs: 100
 printshellcmds: true
 rerun-triggers: [mtime, params, input, software-env, code]
+# a job an interruption left incomplete (its outputs marked so) is rerun, not refused
+rerun-incomplete: true
 latency-wait: 60          # shared file systems can show a job's output late
 retries: 1                # one resubmission covers a node lost mid-job
 
