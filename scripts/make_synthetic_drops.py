@@ -77,7 +77,10 @@ def read_truth(path=ROOT / "data" / FEM_FILE):
 
 
 def write_rows(path, rows, comments):
-    with open(path, "w", newline="") as f:
+    """The rows as CSV under `comments`, atomically (an interrupted run keeps the shipped file)."""
+    from rtgel.datasets import atomic_path
+
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as f:
         for c in comments:
             f.write(f"# {c}\n")
         w = csv.writer(f)
