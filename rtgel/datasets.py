@@ -18,6 +18,7 @@ import hashlib
 import json
 import os
 import platform
+import re
 import secrets
 from importlib import metadata
 from pathlib import Path
@@ -115,10 +116,14 @@ def check_metadata(ds: xr.Dataset) -> None:
 TEMPORARY_SUFFIX = ".part"
 
 
+#: An atomic write's temporary: `.<name>.<8 random characters>.part` (the characters of mkstemp's
+#: names too, which earlier versions used).
+_TEMPORARY_NAME = re.compile(r"\..+\.[A-Za-z0-9_]{8}" + re.escape(TEMPORARY_SUFFIX))
+
+
 def is_temporary(path) -> bool:
     """True for the name of an atomic write's temporary (`.<name>.<random>.part`)."""
-    name = Path(path).name
-    return name.startswith(".") and name.endswith(TEMPORARY_SUFFIX)
+    return _TEMPORARY_NAME.fullmatch(Path(path).name) is not None
 
 
 def atomic_path(path):

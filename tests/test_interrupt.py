@@ -57,6 +57,11 @@ def temporaries(folder: Path) -> list[Path]:
     return [p for p in (folder / "results").rglob("*") if is_temporary(p)]
 
 
+def figure_being_written(folder: Path) -> bool:
+    """The figure job has begun writing its files (their temporaries exist)."""
+    return any(p.parent == folder / "results/figures" for p in temporaries(folder))
+
+
 def wait_for(proc: subprocess.Popen, condition, timeout=120.0) -> None:
     """Poll every 5 ms until `condition()` holds; fail if Snakemake ends first."""
     deadline = time.monotonic() + timeout
@@ -113,7 +118,7 @@ def test_sigint_while_figure_is_written_case(tmp_path, reference):
     CSV, and the next plain `snakemake` stopped with IncompleteFilesException. Now the three files
     appear together or not at all, and the rerun completes."""
     proc = start(tmp_path, stretching_config())
-    wait_for(proc, lambda: any(p.name.startswith(".stretching.") for p in temporaries(tmp_path) if "figures" in p.parts))
+    wait_for(proc, lambda: figure_being_written(tmp_path))
     interrupt(proc, signal.SIGINT)
     present = [(tmp_path / f).exists() for f in FIGURE]
     assert all(present) or not any(present), dict(zip(FIGURE, present))
@@ -124,11 +129,13 @@ def test_sigint_while_figure_is_written_case(tmp_path, reference):
 
 @pytest.mark.workflow
 @pytest.mark.slow
-def test_sigint_during_fem_job_case(tmp_path, reference):
-    """Probe: SIGINT during the FEM job itself (its log has appeared): the rerun redoes the FEM."""
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_signal_during_fem_job_case(tmp_path, reference, sig):
+    """Probe: SIGINT (Ctrl-C) or SIGTERM (`kill`) during the FEM job itself (its log has appeared):
+    no FEM dataset is left, and the rerun redoes the FEM."""
     proc = start(tmp_path, stretching_config())
     wait_for(proc, lambda: (tmp_path / FEM_LOG).exists())
-    interrupt(proc, signal.SIGINT)
+    interrupt(proc, sig)
     assert not (tmp_path / "results/fem/figures/stretching.nc").exists()
     assert_recovered(tmp_path, reference)
 
@@ -160,6 +167,24 @@ def test_sigkill_of_snakemake_alone_case(tmp_path, reference):
 
 @pytest.mark.workflow
 @pytest.mark.slow
+def test_second_run_while_one_is_alive_case(tmp_path, reference):
+    """Probe: a plain `snakemake` started while another runs in the folder must not take the live
+    run's locks for a killed run's: it stops at Snakemake's lock, removing nothing, and the first
+    run completes with the uninterrupted run's files."""
+    proc = start(tmp_path, stretching_config())
+    try:
+        wait_for(proc, lambda: (tmp_path / FEM_LOG).exists())
+        second = run_snakemake(tmp_path, stretching_config(), TARGET, check=False)
+        assert second.returncode != 0 and "Directory cannot be locked" in second.stdout + second.stderr
+        assert "left by a run that was killed" not in second.stdout + second.stderr
+        assert proc.wait(timeout=300) == 0
+    finally:
+        kill_orphans(proc)
+    assert_recovered(tmp_path, reference)
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
 def test_principle_interrupted_runs_are_followed_by_a_plain_run_that_completes(tmp_path, reference):
     """Principle: interruptions in a row, by either signal at different points (SIGKILL as the FEM
     job starts, then SIGINT as the figure is written, in the same folder), and one plain run
@@ -168,7 +193,7 @@ def test_principle_interrupted_runs_are_followed_by_a_plain_run_that_completes(t
     wait_for(proc, lambda: (tmp_path / FEM_LOG).exists())
     interrupt(proc, signal.SIGKILL)
     proc = start(tmp_path, stretching_config())
-    wait_for(proc, lambda: any("figures" in p.parts for p in temporaries(tmp_path)) and (tmp_path / "results/fem/figures/stretching.nc").exists())
+    wait_for(proc, lambda: figure_being_written(tmp_path))
     interrupt(proc, signal.SIGINT)
     assert_recovered(tmp_path, reference)
     again = run_snakemake(tmp_path, stretching_config(), "-n", TARGET)
@@ -189,7 +214,7 @@ time.sleep(60)
 def leftovers(folder: Path) -> tuple[list[Path], list[Path]]:
     """What a killed run leaves: Snakemake's locks and a temporary; and two files that are no such thing."""
     made = [folder / ".snakemake/locks/0.input.lock", folder / ".snakemake/locks/0.output.lock", folder / "results/fits/.G_x.nc.1a2b3c4d.part"]
-    kept = [folder / "results/fits/G_x.nc", folder / "results/fits/.hidden-note"]
+    kept = [folder / "results/fits/G_x.nc", folder / "results/fits/.hidden-note", folder / "results/.notes.part"]
     for path in made + kept:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text("x")
