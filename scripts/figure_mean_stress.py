@@ -2,9 +2,7 @@
 
 from rtgel.datasets import read_dataset
 from rtgel.plotting import mean_stress, style
-from rtgel.plotting.common import write_table
 
 plotting = snakemake.params.plotting
 data = mean_stress.figure_data(read_dataset(snakemake.input.fem), plotting)
-write_table(data.table, snakemake.output.data)
-style.save(mean_stress.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"])
+style.save(mean_stress.plot(data, plotting), snakemake.output.pdf, snakemake.output.png, plotting["dpi"], data.table, snakemake.output.data)
