@@ -5,7 +5,7 @@ import pytest
 
 from conftest import run_snakemake
 from rtgel.fem.curves import STATUS_CONVERGED, alpha_grid, solve_drop
-from rtgel.config import settings_from_config, shape_keys
+from rtgel.config import element_from_config, settings_from_config, shape_keys
 from rtgel import pendant
 from rtgel.datasets import read_dataset
 
@@ -36,7 +36,9 @@ def test_fem_stage(tmp_path, tiny):
         assert np.all(fem.triangles.values[k, :n] >= 0) and np.all(fem.triangles.values[k, n:] == -1)
     drop = pendant.pendant_drop(1.0, n_points=tiny["shapes"]["n_profile_points"])
     spec, newton, cont = settings_from_config(cfg)
-    ref = solve_drop(drop.r, drop.z, alphas, [], spec, newton, cont, cfg["film_height"], cfg.get("cell_radius"))
+    element, condense = element_from_config(cfg)
+    ref = solve_drop(drop.r, drop.z, alphas, [], spec, newton, cont, cfg["film_height"], cfg.get("cell_radius"),
+                     element=element, condense=condense)
     got = fem.stretch.sel(h0_over_lc=1.0, method="nearest").values
     assert np.allclose(got, ref.stretch.values, atol=1e-9)
     assert (tmp_path / "results/figures/lambda_alpha.pdf").read_bytes()[:4] == b"%PDF"
