@@ -5,10 +5,12 @@ predictor (settings.predictor: quadratic extrapolation or the tangent), halving 
 growth on easy steps, landing exactly on every requested alpha; where the curve rises steeply or
 passes a load maximum it switches to controlling a displacement (the tip's, or the load's
 work-conjugate one) with the bordered solve of rtgel.fem.newton, and back to load control on a
-gently rising branch. Every solved requested alpha is logged (logger rtgel.fem.continuation, one
-line: the FEM jobs' progress in their log files); nothing of it enters the curve.
+gently rising branch. Every solved requested alpha is judged by rtgel.fem.validity (det F range,
+largest mean stress, tangent inertia: valid or not) and logged (logger rtgel.fem.continuation, one
+line: the FEM jobs' progress in their log files); the path stops at the first invalid point or
+loss of stability, and the tracker's verdict says why it ended.
 
-It is one module, a little over 400 lines, because its parts are one idea: the settings, the curve
+It is one module, near 500 lines, because its parts are one idea: the settings, the curve
 it records and the stepping class that fills it, each only meaningful with the others.
 """
 
@@ -259,7 +261,7 @@ class Continuation:
         if not self.solve_reference():
             self.curve.message = "the reference state is not an equilibrium at alpha = 0"
             return self.finish()
-        while not self.path.done and self.within_step_budget() and self.still_stable():
+        while not self.path.done and self.within_step_budget() and self.may_go_on():
             self.steps += 1
             if not (self.load_step() if self.mode == "load" else self.tip_step()):
                 break
@@ -287,7 +289,7 @@ class Continuation:
             return False
         return True
 
-    def still_stable(self) -> bool:
+    def may_go_on(self) -> bool:
         """The path goes on while the tracker has found no loss of stability (beyond it the
         quasi-static equilibrium is not the one the drop follows) and, if asked, while the points
         are valid."""
