@@ -9,6 +9,7 @@ functions with the resolved config; everything here is plain Python, tested with
 from __future__ import annotations
 
 from .calibration.drops import DEFAULT_REL_ERR, read_drops
+from .config_values import check_values
 from .measurements import read_heights
 from .params import Experiment, omega2_for_alpha_tilde
 
@@ -18,6 +19,8 @@ SYNTHETIC_PREFIX = "synthetic_"
 STRETCHED_PREFIX = "drops_"
 #: Measurement kinds whose file is read by rtgel.calibration.read_drops (h0 and h per drop and speed step).
 STRETCHED_KIND = "stretched_drops"
+#: The initial "set" meaning the paper's mu, sigma (fit.initial, a measurement's initial), so no measurement is named so.
+PAPER_INITIAL = "paper"
 #: Relative mismatch allowed between a configured omega2_rpm and the one a pattern's alpha~ and G give.
 OMEGA2_RTOL = 1e-3
 
@@ -151,15 +154,20 @@ def fit_experiment(cfg, dataset) -> dict | None:
 
 
 def check_config(cfg) -> None:
-    """Cross-references the JSON schema cannot express; stops before any job runs, naming the key
-    (and, for a bad measurement file, the file and row).
+    """What the JSON schema cannot express; stops before any job runs, naming the key (and, for a bad
+    measurement file, the file and row): every number finite, integers ints, ordered pairs ordered
+    (rtgel.config_values), then every cross-reference resolved and no two inputs sharing a job key.
 
     Reads every declared measurement file once.
     """
+    check_values(cfg)
     _check_experiments(cfg)
     _check_synthetic(cfg)
     _check_measurements(cfg)
     _check_fit(cfg)
+    _check_job_keys(cfg)
+    _check_fem(cfg)
+    _check_figures(cfg)
 
 
 def _check_experiments(cfg):
@@ -173,9 +181,6 @@ def _check_experiments(cfg):
                 f"config: experiments.{name}.omega2_rpm ({exp['omega2_rpm']}) must exceed omega1_rpm "
                 f"({exp['omega1_rpm']}): the hairs form on a speed-up"
             )
-    lo, hi = cfg["instability"]["omega1_rpm_range"]
-    if lo >= hi:
-        raise ValueError(f"config: instability.omega1_rpm_range must be increasing, got {[lo, hi]}")
 
 
 def _check_synthetic(cfg):
@@ -190,7 +195,10 @@ def _check_measurements(cfg):
     dup = {n for n in names if names.count(n) > 1}
     if dup:
         raise ValueError(f"config: measurements: duplicate names {sorted(dup)}")
-    known = set(drop_sets(cfg)) | {"paper"}
+    if PAPER_INITIAL in names:
+        raise ValueError(f"config: measurements: the name {PAPER_INITIAL!r} is reserved (an initial set of {PAPER_INITIAL!r} "
+                         "means the paper's mu, sigma); rename the measurement")
+    known = set(drop_sets(cfg)) | {PAPER_INITIAL}
     for m in cfg["measurements"]:
         where = f"config: measurements[{m['name']}]"
         if m["experiment"] not in cfg["experiments"]:
@@ -222,14 +230,71 @@ def _check_stretched(cfg, m, where, exp):
 
 
 def _check_fit(cfg):
-    known = set(drop_sets(cfg)) | {"paper"}
+    known = set(drop_sets(cfg)) | {PAPER_INITIAL}
     if cfg["fit"]["initial"] not in known:
         raise ValueError(f"config: fit.initial {cfg['fit']['initial']!r} is not a drop set ({sorted(known)})")
     if cfg["fit"]["beta_source"] == "fem" and not cfg["fit"]["use_fem"]:
         raise ValueError("config: fit.beta_source is fem but fit.use_fem is false")
-    import math
 
-    for key in ("measurement_error", "measurement_error_floor", "contamination"):  # NaN passes the schema's ranges
-        value = cfg["fit"].get(key)
-        if value is not None and not math.isfinite(value):
-            raise ValueError(f"config: fit.{key} must be a finite number, got {value}")
+
+def _check_job_keys(cfg):
+    """Distinct drops of the shape family get distinct FEM job keys (h%g keeps six digits)."""
+    keys = {}
+    for v in cfg["shapes"]["h0_over_lc"]:
+        key = f"h{float(v):g}"
+        if key in keys:
+            raise ValueError(f"config: shapes.h0_over_lc: {keys[key]} and {v} both give the job key {key!r} "
+                             "(six significant digits); keep one or make them differ sooner")
+        keys[key] = v
+
+
+def _check_fem(cfg):
+    """The FEM's alpha grid exists and holds every alpha it is to save (rtgel.fem.curves drops any other);
+    the element-size floor is below its cap (else the cap alone sets the size)."""
+    from .fem.curves import alpha_grid
+
+    fem = cfg["fem"]
+    try:
+        alphas = alpha_grid(fem["alpha_max"], fem["alpha_step"])
+    except ValueError as exc:
+        raise ValueError(f"config: fem.alpha_max, fem.alpha_step: {exc}") from None
+    for k, a in enumerate(fem["save_alpha"]):
+        if not abs(alphas - a).min() <= 1e-12:
+            raise ValueError(f"config: fem.save_alpha[{k}] = {a} is not one of the requested alphas "
+                             f"0, {fem['alpha_step']:g}, ..., {fem['alpha_max']:g} (fem.alpha_step, fem.alpha_max)")
+    mesh = fem["mesh"]
+    if mesh["maxh_min"] > mesh["maxh_max"]:
+        raise ValueError(f"config: fem.mesh.maxh_min ({mesh['maxh_min']}) must not exceed fem.mesh.maxh_max ({mesh['maxh_max']})")
+
+
+def _experiment_of(cfg, key, name, need_omega2=False):
+    """The experiment a figure names, checked: it exists and, for a stretching jump, has omega2_rpm."""
+    if name not in cfg["experiments"]:
+        raise ValueError(f"config: {key} = {name!r} is not one of experiments: {sorted(cfg['experiments'])}")
+    exp = cfg["experiments"][name]
+    if need_omega2 and exp.get("omega2_rpm") is None:
+        raise ValueError(f"config: {key} = {name!r}: that experiment has no omega2_rpm, the speed that stretches the drops")
+    return exp
+
+
+def _check_figures(cfg):
+    """The experiments, hair sets and drops the figures name exist; the speed steps are speed-ups."""
+    figs, hairs = cfg["figures"], hair_sets(cfg)
+    _experiment_of(cfg, "figures.drop_to_hair.experiment", figs["drop_to_hair"]["experiment"], need_omega2=True)
+    sources = {"figures.drop_to_hair.G_from": figs["drop_to_hair"]["G_from"],
+               "plotting.fem_vs_model.dataset": cfg["plotting"].get("fem_vs_model", {}).get("dataset")}
+    for key, name in sources.items():
+        if name is not None and name not in hairs:
+            raise ValueError(f"config: {key} = {name!r} is not a hair set: {hairs}")
+    if figs["drop_to_hair"]["G_fit"] == "fem" and not cfg["fit"]["use_fem"]:
+        raise ValueError("config: figures.drop_to_hair.G_fit is fem but fit.use_fem is false (no FEM fit of G)")
+    st = figs["stretching"]
+    w1 = _experiment_of(cfg, "figures.stretching.experiment", st["experiment"])["omega1_rpm"]
+    slow = [w for w in st["omega_steps_rpm"] if not w > w1]
+    if slow:
+        raise ValueError(f"config: figures.stretching.omega_steps_rpm {slow} must exceed the experiment's omega1_rpm ({w1}): "
+                         "each step is a speed-up")
+    shown = cfg["plotting"].get("stretching", {}).get("shown_h0_over_lc")
+    if shown is not None and not any(abs(shown - h) <= 1e-9 * h for h in st["h0_over_lc"]):
+        raise ValueError(f"config: plotting.stretching.shown_h0_over_lc = {shown} is not one of "
+                         f"figures.stretching.h0_over_lc {st['h0_over_lc']}")

@@ -2,6 +2,7 @@
 # The config's logic (cross-checks, process parameters, data sets) is tested Python in rtgel.config.
 
 from rtgel.archive import is_dataset_path
+from rtgel.config_values import check_config_files
 from rtgel.config import (
     check_config,
     drop_sets,
@@ -33,6 +34,7 @@ COMPARE = f"{RESULTS}/compare"
 REPORT = "../report"
 
 
+check_config_files(workflow.configfiles)
 check_config(config)
 
 

@@ -4,6 +4,8 @@ type: object
 additionalProperties: false
 required: [melts, cylinders_R_m, experiments, instability, shapes, synthetic, fit, measurements, plotting, archive, fem, figures]
 
+# Beyond JSON Schema: `increasing: true` marks an array that must be strictly increasing (rtgel.config_values
+# checks it, with integers that are ints and every number finite, which the schema's validator does not check).
 $defs:
   positive:
     type: number
@@ -24,6 +26,7 @@ properties:
   cylinders_R_m:
     type: array
     minItems: 1
+    uniqueItems: true
     items: {$ref: "#/$defs/positive"}
 
   experiments:
@@ -50,6 +53,7 @@ properties:
         type: array
         minItems: 2
         maxItems: 2
+        increasing: true
         items: {$ref: "#/$defs/positive"}
       n_omega1: {type: integer, minimum: 2}
 
@@ -61,7 +65,8 @@ properties:
       h0_over_lc:
         type: array
         minItems: 1
-        items: {$ref: "#/$defs/positive"}
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 2.1528, description: "at most the stability limit h0 = 2.1528 l_c"}
       include_stability_limit: {type: boolean}
       n_profile_points: {type: integer, minimum: 11}
       rtol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4}
@@ -111,6 +116,7 @@ properties:
         type: array
         minItems: 2
         maxItems: 2
+        increasing: true
         items: {type: number, minimum: 0}
       fem_extrapolate: {enum: [none, eq3]}
       ci_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
@@ -118,6 +124,7 @@ properties:
         type: array
         minItems: 2
         maxItems: 2
+        increasing: true
         items: {$ref: "#/$defs/positive"}
       model: {enum: [robust, exact], description: "hair-fit model carrying the plain names (docs/physics.md#observed-heights)"}
       measurement_error:
@@ -189,6 +196,7 @@ properties:
       alpha_step: {$ref: "#/$defs/positive"}
       save_alpha:
         type: array
+        uniqueItems: true
         items: {type: number, minimum: 0}
       continuation:
         type: object
@@ -236,6 +244,7 @@ properties:
           h0_over_lc:
             type: array
             minItems: 1
+            uniqueItems: true
             items: {type: number, exclusiveMinimum: 0, maximum: 2.1528}
           n_load: {type: integer, minimum: 2}
       stretching:
@@ -248,10 +257,12 @@ properties:
           omega_steps_rpm:
             type: array
             minItems: 1
+            uniqueItems: true
             items: {$ref: "#/$defs/positive"}
           h0_over_lc:
             type: array
             minItems: 1
+            uniqueItems: true
             items: {type: number, exclusiveMinimum: 0, maximum: 2.1528}
           n_omega: {type: integer, minimum: 2}
           measured: {type: [string, "null"], minLength: 1, description: "CSV with columns drop, omega_rpm, h_mm"}
