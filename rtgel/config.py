@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from .calibration.drops import DEFAULT_REL_ERR, read_drops
 from .config_values import check_values
-from .measurements import read_heights
+from .measurements import MIN_FIT_HEIGHTS, read_heights
 from .params import Experiment, omega2_for_alpha_tilde
 
 #: Prefix of the data sets the workflow generates (results/synthetic/synthetic_*.csv).
@@ -213,7 +213,7 @@ def _check_measurements(cfg):
             raise ValueError(f"{where}: experiment {m['experiment']!r} has no omega2_rpm, needed for G")
         if initial_set(cfg, m["name"]) not in known:
             raise ValueError(f"{where}: initial {initial_set(cfg, m['name'])!r} is not a drop set ({sorted(known)})")
-        read_heights(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, **height_spec(cfg, m["name"]))
+        read_heights(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, min_count=MIN_FIT_HEIGHTS, **height_spec(cfg, m["name"]))
 
 
 def _check_stretched(cfg, m, where, exp):

@@ -7,8 +7,10 @@ unit declared (``unit: mm``). Lines starting with ``#`` are comments (the synthe
 provenance there). Heights in a length unit are divided by l_c of the experiment.
 
 Every problem stops with a ``MeasurementError`` naming the file and, where there is one, the row
-(data rows are counted from 1, the file line is given too): an empty file, a missing column, an
-unknown unit, a non-numeric, non-finite, negative or zero height.
+(data rows are counted from 1, the file line is given too): a directory or a binary or non-UTF-8
+file, an empty file, a missing, repeated or (without a declared column) ambiguous height column, a
+row with more cells than the header (a decimal comma: ``0,718``), an unknown unit, a non-numeric,
+non-finite, negative, zero or vanishing height (below MIN_HEIGHT_OVER_LC), too few heights to fit.
 """
 
 from __future__ import annotations
@@ -21,6 +23,12 @@ import numpy as np
 #: Length units understood, as factors to metres; "lc" means already divided by l_c.
 UNITS_TO_M = {"m": 1.0, "mm": 1e-3, "um": 1e-6, "µm": 1e-6}
 DIMENSIONLESS = "lc"
+
+#: Smallest height accepted, in l_c: a millionth of the capillary length (sub-nanometre) is no drop or hair
+#: but a unit or typing error, and Eq. 3's inverse squares the height (1e-300 would underflow to 0).
+MIN_HEIGHT_OVER_LC = 1e-6
+#: Fewest heights a fit takes (a log-normal or an alpha~ with its interval from a single height is no fit).
+MIN_FIT_HEIGHTS = 2
 
 #: Column names recognised without a declared unit, and their units (first match wins).
 KNOWN_COLUMNS = {"h_over_lc": DIMENSIONLESS, "h0_over_lc": DIMENSIONLESS, "h_mm": "mm", "h0_mm": "mm", "h_um": "um", "h_m": "m"}
@@ -56,27 +64,78 @@ def _unit_from_column(column):
     return None
 
 
-def read_heights(path, column=None, unit=None, lc_m=None):
-    """Heights from a measurement CSV as h/l_c (numpy array), validated.
-
-    column: the column to read (default: the first of KNOWN_COLUMNS present); unit: its unit if the
-    name does not say (lc, m, mm, um); lc_m: the capillary length in metres, needed for length units.
-    """
+def read_text(path) -> str:
+    """The text of a measurement file (UTF-8, with or without a byte-order mark); a MeasurementError naming
+    the file if it is missing, a directory, binary or in another encoding."""
     path = Path(path)
+    if path.is_dir():
+        raise MeasurementError(path, "is a directory, not a CSV file")
     if not path.is_file():
         raise MeasurementError(path, "file not found")
-    text = path.read_text(encoding="utf-8-sig")
-    numbered = [(i + 1, ln) for i, ln in enumerate(text.splitlines()) if ln.strip() and not ln.lstrip().startswith("#")]
+    data = path.read_bytes()
+    if b"\x00" in data:
+        raise MeasurementError(path, "binary file (it contains NUL bytes), not a CSV text file")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise MeasurementError(path, f"not UTF-8 text: byte 0x{data[exc.start]:02x} on line {line}; save the file as UTF-8 "
+                                     "(e.g. a spreadsheet's 'CSV UTF-8')") from None
+
+
+def data_lines(path):
+    """(line number, text) of the header and data lines: blank lines and `#` comments left out."""
+    text = read_text(path)
+    return [(i + 1, ln) for i, ln in enumerate(text.splitlines()) if ln.strip() and not ln.lstrip().startswith("#")]
+
+
+def _header(path, header_text):
+    header = [h.strip() for h in next(csv.reader([header_text]))]
+    repeated = sorted({h for h in header if h and header.count(h) > 1})
+    if repeated:
+        raise MeasurementError(path, f"column {repeated[0]!r} appears more than once in the header {header}: which one holds the heights?")
+    return header
+
+
+def _default_column(path, header):
+    """The one recognised height column of the header; ambiguous or missing: a MeasurementError."""
+    found = [c for c in KNOWN_COLUMNS if c in header]
+    if not found:
+        raise MeasurementError(path, f"missing column: expected one of {', '.join(KNOWN_COLUMNS)} (or declare column and unit), found {header}")
+    if len(found) > 1:
+        raise MeasurementError(path, f"several height columns {found}: declare which one to read (column, or --column)")
+    return found[0]
+
+
+def _height(path, cell, column, k, line):
+    """One cell as a height, or a MeasurementError naming file and row."""
+    try:
+        v = float(cell)
+    except ValueError:
+        hint = "; write decimals with a point (0.718, not 0,718)" if "," in cell else ""
+        raise MeasurementError(path, f"non-numeric height {cell!r} in column {column!r}{hint}", row=k, line=line) from None
+    if not np.isfinite(v):
+        raise MeasurementError(path, f"non-finite height {cell!r} in column {column!r}", row=k, line=line)
+    if v <= 0:
+        raise MeasurementError(path, f"height must be positive, got {cell!r} in column {column!r}", row=k, line=line)
+    return v
+
+
+def read_heights(path, column=None, unit=None, lc_m=None, min_count=1):
+    """Heights from a measurement CSV as h/l_c (numpy array), validated.
+
+    column: the column to read (default: the one of KNOWN_COLUMNS present); unit: its unit if the
+    name does not say (lc, m, mm, um); lc_m: the capillary length in metres, needed for length units;
+    min_count: fewest heights accepted (a fit's MIN_FIT_HEIGHTS).
+    """
+    path = Path(path)
+    numbered = data_lines(path)
     if not numbered:
         raise MeasurementError(path, "empty file: no header and no heights")
     header_line, header_text = numbered[0]
-    header = [h.strip() for h in next(csv.reader([header_text]))]
+    header = _header(path, header_text)
     if column is None:
-        column = next((c for c in KNOWN_COLUMNS if c in header), None)
-        if column is None:
-            raise MeasurementError(
-                path, f"missing column: expected one of {', '.join(KNOWN_COLUMNS)} (or declare column and unit), found {header}", row=None
-            )
+        column = _default_column(path, header)
     elif column not in header:
         raise MeasurementError(path, f"missing column {column!r}; the header has {header}")
     idx = header.index(column)
@@ -90,24 +149,25 @@ def read_heights(path, column=None, unit=None, lc_m=None):
     rows = numbered[1:]
     if not rows:
         raise MeasurementError(path, f"empty file: a header ({header_text.strip()!r}) but no heights")
+    if len(rows) < min_count:
+        raise MeasurementError(path, f"{len(rows)} height{'s' * (len(rows) != 1)}: a fit needs at least {min_count}")
     values = np.empty(len(rows))
     for k, (line, ln) in enumerate(rows, start=1):
         cells = next(csv.reader([ln]))
+        if len(cells) > len(header):
+            raise MeasurementError(path, f"{len(cells)} cells but {len(header)} columns in the header: a decimal comma "
+                                         "(0,718)? Write decimals with a point", row=k, line=line)
         if idx >= len(cells):
             raise MeasurementError(path, f"no value in column {column!r}", row=k, line=line)
-        cell = cells[idx].strip()
-        try:
-            v = float(cell)
-        except ValueError:
-            raise MeasurementError(path, f"non-numeric height {cell!r} in column {column!r}", row=k, line=line) from None
-        if not np.isfinite(v):
-            raise MeasurementError(path, f"non-finite height {cell!r} in column {column!r}", row=k, line=line)
-        if v <= 0:
-            raise MeasurementError(path, f"height must be positive, got {cell!r} in column {column!r}", row=k, line=line)
-        values[k - 1] = v
-    if unit == DIMENSIONLESS:
-        return values
-    return values * UNITS_TO_M[unit] / float(lc_m)
+        values[k - 1] = _height(path, cells[idx].strip(), column, k, line)
+    h = values if unit == DIMENSIONLESS else values * UNITS_TO_M[unit] / float(lc_m)
+    tiny = np.flatnonzero(h < MIN_HEIGHT_OVER_LC)
+    if tiny.size:
+        k = int(tiny[0])
+        raise MeasurementError(path, f"height {values[k]:g} ({h[k]:.3g} l_c) in column {column!r} is below "
+                                     f"{MIN_HEIGHT_OVER_LC:g} l_c: no drop or hair is that small; is the unit right?",
+                               row=k + 1, line=rows[k][0])
+    return h
 
 
 def write_heights(path, h_over_lc, comments=(), column="h_over_lc"):

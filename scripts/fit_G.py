@@ -11,14 +11,15 @@ import pandas as pd
 
 from rtgel import stats
 from rtgel.datasets import atomic_path, read_dataset, write_dataset
+from rtgel.estimates import require_estimate
 from rtgel.fits import MODELS, fit_pattern, pattern_tables, process_numbers, select_beta
-from rtgel.measurements import read_heights
+from rtgel.measurements import MIN_FIT_HEIGHTS, read_heights
 
 p = snakemake.params
 cfg = p.fit
 name = snakemake.wildcards.dataset
 lc, g, rho = process_numbers(p.experiment)
-y = read_heights(snakemake.input.heights, lc_m=lc, **p.spec)
+y = read_heights(snakemake.input.heights, lc_m=lc, min_count=MIN_FIT_HEIGHTS, **p.spec)
 cut = float(read_dataset(snakemake.input.shapes).attrs["stability_limit_h0_over_lc"]) if cfg["cut_at_stability_limit"] else None
 # A fitted initial set (a data set, not 'paper'): alpha~ is fitted jointly with mu, sigma on its drops and the
 # hairs (profile likelihood), so the interval carries the initial fit's error. 'paper': mu, sigma held fixed.
@@ -37,6 +38,7 @@ options = dict(
     error_floor=cfg["measurement_error_floor"],
 )
 fit, *others = (fit_pattern(y, beta, lc, g, rho, model=m, **options) for m in [cfg["model"]] + [m for m in MODELS if m != cfg["model"]])
+require_estimate(fit, snakemake.input.heights)  # no NaN alpha~ or G written as a result
 ds, rows = pattern_tables(name, fit, note, truth=dict(p.truth), compare=others)
 write_dataset(ds, snakemake.output.nc, rule="fit_G", params={"dataset": name, "experiment": dict(p.experiment), **cfg})
 with atomic_path(snakemake.output.csv) as tmp:

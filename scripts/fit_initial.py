@@ -5,12 +5,12 @@ import pandas as pd
 from rtgel import stats
 from rtgel.datasets import atomic_path, read_dataset, write_dataset
 from rtgel.fits import initial_fit_dataset, process_numbers
-from rtgel.measurements import read_heights
+from rtgel.measurements import MIN_FIT_HEIGHTS, read_heights
 
 p = snakemake.params
 name = snakemake.wildcards.dataset
 lc = process_numbers(p.experiment)[0] if p.experiment else None
-x = read_heights(snakemake.input.heights, lc_m=lc, **p.spec)
+x = read_heights(snakemake.input.heights, lc_m=lc, min_count=MIN_FIT_HEIGHTS, **p.spec)
 cut = float(read_dataset(snakemake.input.shapes).attrs["stability_limit_h0_over_lc"]) if p.cut else None
 ds, rows = initial_fit_dataset(name, x, stats.fit_initial(x, cut=cut), stats.fit_initial(x, cut=None))
 write_dataset(ds, snakemake.output.nc, rule="fit_initial", params={"dataset": name, "cut": cut, **p.spec})

@@ -11,11 +11,10 @@ from __future__ import annotations
 
 import csv
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
-from ..measurements import MeasurementError, read_heights
+from ..measurements import MeasurementError, data_lines, read_heights
 
 #: Relative measurement error of h0 and h when the file gives no error columns: a height read off a side
 #: photograph to about 1 pixel in 30-100 (drops of 0.3-1 mm at ~10 um/pixel) is 1-3% of the value.
@@ -41,11 +40,7 @@ class Drops:
 
 def _header_and_ids(path):
     """The header cells, and the text of the optional `drop` column per data row (None without one)."""
-    path = Path(path)
-    if not path.is_file():
-        raise MeasurementError(path, "file not found")
-    lines = (ln for ln in path.read_text(encoding="utf-8-sig").splitlines() if ln.strip() and not ln.lstrip().startswith("#"))
-    rows = list(csv.reader(lines))
+    rows = list(csv.reader(ln for _, ln in data_lines(path)))
     if not rows:
         raise MeasurementError(path, "empty file: no header and no heights")
     header = [c.strip() for c in rows[0]]
@@ -64,6 +59,16 @@ def height_columns(path, header):
     return pair
 
 
+def _check_distinct_rows(path, ids, omega2):
+    """A MeasurementError naming both rows where one drop is listed twice at the same speed step."""
+    seen = {}
+    for k, key in enumerate(zip(ids, [None] * ids.size if omega2 is None else omega2), start=1):
+        if key in seen:
+            at = "" if key[1] is None else f" at omega2_rpm {key[1]:g}"
+            raise MeasurementError(path, f"drop {key[0]!r}{at} is also in row {seen[key]}: one row per drop and speed step", row=k)
+        seen[key] = k
+
+
 def read_drops(path, lc_m=None, rel_err=DEFAULT_REL_ERR) -> Drops:
     """A drop file in l_c units (see the module docstring); without error columns, sd = rel_err x value.
 
@@ -80,6 +85,7 @@ def read_drops(path, lc_m=None, rel_err=DEFAULT_REL_ERR) -> Drops:
         errs.append(read_heights(path, column=col, lc_m=lc_m) if col else rel_err * values)
     omega2 = read_heights(path, column="omega2_rpm", unit="lc") if "omega2_rpm" in header else None
     ids = ids if ids is not None else np.array([f"row {k}" for k in range(1, h0.size + 1)])
+    _check_distinct_rows(path, ids, omega2)
     drops = Drops(str(path), ids, h0, h, errs[0], errs[1], omega2)
     drops.shortened_rows = [int(k) + 1 for k in np.flatnonzero(h < h0)]
     return drops

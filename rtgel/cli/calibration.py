@@ -21,6 +21,7 @@ import yaml
 
 from .. import calibration, model, params, stats
 from .fit import DEFAULTS
+from .options import level, number, positive
 
 DEFAULT_FEM = "results/fem/lambda_alpha.nc"
 DEFAULT_SHAPES = "results/shapes/shapes.nc"
@@ -34,11 +35,11 @@ def register(subparsers):
 
 def _process_options(p, omega2_help):
     g = p.add_argument_group("process (SI, rpm)")
-    g.add_argument("--rho", type=float, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
-    g.add_argument("--gamma", type=float, default=DEFAULTS["gamma"], help="surface tension (N/m)")
-    g.add_argument("--R", type=float, default=DEFAULTS["R"], help="cylinder radius (m)")
-    g.add_argument("--omega1", type=float, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
-    g.add_argument("--omega2", type=float, default=None, help=omega2_help)
+    g.add_argument("--rho", type=positive, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
+    g.add_argument("--gamma", type=positive, default=DEFAULTS["gamma"], help="surface tension (N/m)")
+    g.add_argument("--R", type=positive, default=DEFAULTS["R"], help="cylinder radius (m)")
+    g.add_argument("--omega1", type=positive, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
+    g.add_argument("--omega2", type=positive, default=None, help=omega2_help)
     return g
 
 
@@ -47,15 +48,15 @@ def _register_fit_drops(subparsers):
                               description=__doc__, formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("file", help="CSV: h0_mm,h_mm (or h0_over_lc,h_over_lc, um, m); optional drop, omega2_rpm, h0_err_mm, h_err_mm")
     g = _process_options(p, "speed of the stretching step (rpm), unless the file has omega2_rpm")
-    g.add_argument("--lc-mm", type=float, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
-    g.add_argument("--g-eff", type=float, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
+    g.add_argument("--lc-mm", type=positive, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
+    g.add_argument("--g-eff", type=positive, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
     m = p.add_argument_group("model")
     m.add_argument("--model", choices=("fem", "eq3"), default="fem", help="FEM surface, or Eq. 3 with beta from the shapes")
     m.add_argument("--fem", default=None, help=f"FEM family dataset (default {DEFAULT_FEM}; made by `{MAKE_FEM}`)")
     m.add_argument("--shapes", default=None, help=f"--model eq3: dataset with beta(h0/l_c) (default {DEFAULT_SHAPES}, else the FEM dataset)")
-    m.add_argument("--rel-err", type=float, default=calibration.DEFAULT_REL_ERR,
+    m.add_argument("--rel-err", type=positive, default=calibration.DEFAULT_REL_ERR,
                    help="sd of h0 and h relative to the value, where the file has no h0_err_*/h_err_* columns")
-    m.add_argument("--level", type=float, default=0.95, help="confidence level of the interval")
+    m.add_argument("--level", type=level, default=0.95, help="confidence level of the interval")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run_fit_drops)
 
@@ -63,19 +64,19 @@ def _register_fit_drops(subparsers):
 def _register_predict(subparsers):
     p = subparsers.add_parser("predict", help="hair heights of a process from G, or the Omega2 of a target",
                               description=__doc__, formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    p.add_argument("--G", type=float, required=True, help="shear modulus of the gelled melt (Pa)")
+    p.add_argument("--G", type=positive, required=True, help="shear modulus of the gelled melt (Pa)")
     p.add_argument("--melt", default=None, help="melt of config.yaml's melts (sets --rho, --gamma); default the paper's VPS-8")
     p.add_argument("--config", default="config.yaml", help="config file whose melts --melt names")
     _process_options(p, "speed of the stretching step (rpm); or give a target")
     t = p.add_mutually_exclusive_group()
-    t.add_argument("--target-alpha-tilde", type=float, default=None, help="find the Omega2 giving this alpha~")
-    t.add_argument("--target-median-h-mm", type=float, default=None, help="find the Omega2 giving this median hair height (mm)")
+    t.add_argument("--target-alpha-tilde", type=positive, default=None, help="find the Omega2 giving this alpha~")
+    t.add_argument("--target-median-h-mm", type=positive, default=None, help="find the Omega2 giving this median hair height (mm)")
     p.add_argument("--model", choices=("fem", "eq3"), default=None, help="model of the inverse design (default fem if its dataset exists)")
     p.add_argument("--fem", default=None, help=f"FEM family dataset (default {DEFAULT_FEM})")
-    p.add_argument("--beta", type=float, default=model.PAPER_BETA, help="beta of Eq. 3")
-    p.add_argument("--mu", type=float, default=stats.PAPER_MU, help="mu of the initial log-normal of h0/l_c (Fig. 4A)")
-    p.add_argument("--sigma", type=float, default=stats.PAPER_SIGMA, help="sigma of the initial log-normal")
-    p.add_argument("--cut", type=float, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
+    p.add_argument("--beta", type=number(0, 1), default=model.PAPER_BETA, help="beta of Eq. 3")
+    p.add_argument("--mu", type=number(), default=stats.PAPER_MU, help="mu of the initial log-normal of h0/l_c (Fig. 4A)")
+    p.add_argument("--sigma", type=positive, default=stats.PAPER_SIGMA, help="sigma of the initial log-normal")
+    p.add_argument("--cut", type=positive, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run_predict)
 
@@ -108,8 +109,6 @@ def _g_eff(args, drops):
         return calibration.row_g_eff(drops, args.R, args.omega1, args.omega2)
     if drops.omega2_rpm is not None:
         raise ValueError(f"{drops.path} has omega2_rpm per row: leave out --g-eff (or drop the column)")
-    if not args.g_eff > 0:
-        raise ValueError(f"--g-eff must be positive, got {args.g_eff}")
     return args.g_eff
 
 

@@ -22,8 +22,10 @@ import json
 import math
 
 from .. import model, params, stats
+from ..estimates import require_estimate
 from ..fits import MODELS, PatternFit, fit_pattern, one_sided_note
-from ..measurements import read_heights
+from ..measurements import MIN_FIT_HEIGHTS, read_heights
+from .options import level, number, positive
 
 # Paper defaults: VPS-8 on the R = 63.6 mm cylinder at Omega1 = 400 rpm (Materials and Methods, Fig. 4).
 DEFAULTS = {"rho": 1070.0, "gamma": 0.021, "R": 0.0636, "omega1": 400.0}
@@ -40,51 +42,43 @@ def register(subparsers):
     p.add_argument("--column", default=None, help="height column (default: h_over_lc or h_mm)")
     p.add_argument("--unit", default=None, help="unit of --column: lc, m, mm, um")
     g = p.add_argument_group("process (SI, rpm)")
-    g.add_argument("--rho", type=float, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
-    g.add_argument("--gamma", type=float, default=DEFAULTS["gamma"], help="surface tension (N/m)")
-    g.add_argument("--R", type=float, default=DEFAULTS["R"], help="cylinder radius (m)")
-    g.add_argument("--omega1", type=float, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
-    g.add_argument("--omega2", type=float, default=None, help="speed of the stretching step (rpm); needed for G")
-    g.add_argument("--lc-mm", type=float, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
-    g.add_argument("--g-eff", type=float, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
+    g.add_argument("--rho", type=positive, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
+    g.add_argument("--gamma", type=positive, default=DEFAULTS["gamma"], help="surface tension (N/m)")
+    g.add_argument("--R", type=positive, default=DEFAULTS["R"], help="cylinder radius (m)")
+    g.add_argument("--omega1", type=positive, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
+    g.add_argument("--omega2", type=positive, default=None, help="speed of the stretching step (rpm); needed for G")
+    g.add_argument("--lc-mm", type=positive, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
+    g.add_argument("--g-eff", type=positive, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
     m = p.add_argument_group("model")
-    m.add_argument("--beta", type=float, default=model.PAPER_BETA, help="beta of Eq. 2")
+    m.add_argument("--beta", type=number(0, 1), default=model.PAPER_BETA, help="beta of Eq. 2")
     m.add_argument("--drops", default=None, metavar="DROPS.csv",
                    help="initial-pattern drop heights (h0_over_lc or h0_mm): fit mu, sigma jointly with alpha~")
     m.add_argument("--drops-column", default=None, help="height column of --drops (default: h0_over_lc, h0_mm, ...)")
     m.add_argument("--drops-unit", default=None, help="unit of --drops-column: lc, m, mm, um")
-    m.add_argument("--mu", type=float, default=None, help=f"mu of the initial log-normal, held fixed (default {stats.PAPER_MU}; not with --drops)")
-    m.add_argument("--sigma", type=float, default=None, help=f"sigma of the initial log-normal, held fixed (default {stats.PAPER_SIGMA}; not with --drops)")
-    m.add_argument("--cut", type=float, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
+    m.add_argument("--mu", type=number(), default=None, help=f"mu of the initial log-normal, held fixed (default {stats.PAPER_MU}; not with --drops)")
+    m.add_argument("--sigma", type=positive, default=None, help=f"sigma of the initial log-normal, held fixed (default {stats.PAPER_SIGMA}; not with --drops)")
+    m.add_argument("--cut", type=positive, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
     m.add_argument("--no-cut", action="store_true", help="no cut (the paper's plain Eq. 4)")
-    m.add_argument("--level", type=float, default=0.95, help="confidence level of the intervals")
+    m.add_argument("--level", type=level, default=0.95, help="confidence level of the intervals")
     m.add_argument("--model", choices=MODELS, default="robust",
                    help="robust: Eq. 4 with measurement error and contamination (regular); exact: Eq. 4 as in the paper")
-    m.add_argument("--measurement-error", type=_fraction(stats.ERROR_CAP, "--measurement-error"), default=None,
+    m.add_argument("--measurement-error", type=number(0, stats.ERROR_CAP), default=None,
                    help="relative measurement error sigma_m held fixed (robust model; default: estimated)")
-    m.add_argument("--contamination", type=_fraction(stats.CONTAMINATION_CAP, "--contamination", zero=True), default=stats.DEFAULT_CONTAMINATION,
+    m.add_argument("--contamination", type=number(0, stats.CONTAMINATION_CAP, low_open=False, high_open=True), default=stats.DEFAULT_CONTAMINATION,
                    help="contamination weight w held fixed (robust model)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run)
 
 
-def _fraction(cap, name, zero=False):
-    """argparse type: a finite number in (0, cap] (or [0, cap) with zero)."""
-    def parse(text):
-        v = float(text)
-        if not (math.isfinite(v) and (v >= 0 if zero else v > 0) and (v < cap if zero else v <= cap)):
-            raise argparse.ArgumentTypeError(f"{name} must lie in {'[0' if zero else '(0'}, {cap:g}{')' if zero else ']'}, got {text}")
-        return v
-    return parse
-
-
 def _process(args):
-    """(l_c in m or None, g_eff in m/s^2 or None)."""
+    """(l_c in m or None, g_eff in m/s^2 or None); the options are finite and positive (rtgel.cli.options)."""
     lc = args.lc_mm * 1e-3 if args.lc_mm is not None else float(params.capillary_length(args.gamma, args.rho, args.R, args.omega1))
+    if args.g_eff is not None and args.omega2 is not None:
+        raise ValueError("pass --g-eff or --omega2, not both: each sets the acceleration jump")
+    if args.omega2 is not None and not args.omega2 > args.omega1:
+        raise ValueError(f"--omega2 ({args.omega2:g} rpm) must exceed --omega1 ({args.omega1:g} rpm): the hairs form on a speed-up")
     if args.g_eff is not None:
         g = args.g_eff
-        if not g > 0:
-            raise ValueError(f"--g-eff must be positive, got {g}")
     elif args.omega2 is not None:
         g = float(params.acceleration_jump(args.R, args.omega1, args.omega2))
     else:
@@ -93,19 +87,23 @@ def _process(args):
 
 
 def fit_hairs(args) -> PatternFit:
-    """The pattern of args.file fitted as the options say (joint with --drops, else mu, sigma fixed)."""
+    """The pattern of args.file fitted as the options say (joint with --drops, else mu, sigma fixed); a
+    ValueError naming the file when the fit gives no usable alpha~ (rtgel.estimates)."""
     lc, g = _process(args)
-    y = read_heights(args.file, column=args.column, unit=args.unit, lc_m=lc)
+    y = read_heights(args.file, column=args.column, unit=args.unit, lc_m=lc, min_count=MIN_FIT_HEIGHTS)
     cut = None if args.no_cut else args.cut
     model = dict(model=args.model, measurement_error=args.measurement_error, contamination=args.contamination)
     if args.drops is not None:
         if args.mu is not None or args.sigma is not None:
             raise ValueError("pass either --drops (mu, sigma fitted jointly) or --mu/--sigma (held fixed), not both")
-        drops = read_heights(args.drops, column=args.drops_column, unit=args.drops_unit, lc_m=lc)
-        return fit_pattern(y, args.beta, lc, g, args.rho, drops=drops, cut=cut, level=args.level, **model)
-    mu = stats.PAPER_MU if args.mu is None else args.mu
-    sigma = stats.PAPER_SIGMA if args.sigma is None else args.sigma
-    return fit_pattern(y, args.beta, lc, g, args.rho, mu=mu, sigma=sigma, cut=cut, level=args.level, **model)
+        drops = read_heights(args.drops, column=args.drops_column, unit=args.drops_unit, lc_m=lc, min_count=MIN_FIT_HEIGHTS)
+        pf = fit_pattern(y, args.beta, lc, g, args.rho, drops=drops, cut=cut, level=args.level, **model)
+    else:
+        mu = stats.PAPER_MU if args.mu is None else args.mu
+        sigma = stats.PAPER_SIGMA if args.sigma is None else args.sigma
+        pf = fit_pattern(y, args.beta, lc, g, args.rho, mu=mu, sigma=sigma, cut=cut, level=args.level, **model)
+    require_estimate(pf, args.file)
+    return pf
 
 
 def _summary(args, pf: PatternFit) -> dict:
