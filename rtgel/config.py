@@ -8,9 +8,11 @@ functions with the resolved config; everything here is plain Python, tested with
 
 from __future__ import annotations
 
+import numpy as np
+
 from .calibration.drops import DEFAULT_REL_ERR, read_drops
 from .config_values import check_values
-from .measurements import MIN_FIT_HEIGHTS, read_heights
+from .measurements import MIN_FIT_HEIGHTS, MeasurementError, read_heights
 from .params import Experiment, omega2_for_alpha_tilde
 
 #: Prefix of the data sets the workflow generates (results/synthetic/synthetic_*.csv).
@@ -213,7 +215,19 @@ def _check_measurements(cfg):
             raise ValueError(f"{where}: experiment {m['experiment']!r} has no omega2_rpm, needed for G")
         if initial_set(cfg, m["name"]) not in known:
             raise ValueError(f"{where}: initial {initial_set(cfg, m['name'])!r} is not a drop set ({sorted(known)})")
-        read_heights(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, min_count=MIN_FIT_HEIGHTS, **height_spec(cfg, m["name"]))
+        h = read_heights(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, min_count=MIN_FIT_HEIGHTS, **height_spec(cfg, m["name"]))
+        if m["kind"] == "drops" and cfg["fit"]["cut_at_stability_limit"]:
+            _check_below_cut(m["path"], h)
+
+
+def _check_below_cut(path, h0):
+    """A drop file's heights at most the stability limit (drops above it drip; fit.cut_at_stability_limit)."""
+    from .stats import DEFAULT_CUT
+
+    above = np.flatnonzero(h0 > DEFAULT_CUT)
+    if above.size:
+        raise MeasurementError(path, f"drop height {h0[above[0]]:.4g} l_c is above the stability limit {DEFAULT_CUT:.4f} l_c "
+                                     f"({above.size} such): drops that tall drip (fit.cut_at_stability_limit)", row=int(above[0]) + 1)
 
 
 def _check_stretched(cfg, m, where, exp):

@@ -155,6 +155,10 @@ class LogNormalFit:
         return asdict(self)
 
 
+#: Smallest sd of log h0 fitted: below it the drops are one height repeated (identical to six digits).
+MIN_LOG_SPREAD = 1e-6
+
+
 def fit_initial(x, cut=DEFAULT_CUT) -> LogNormalFit:
     """Maximum-likelihood LN(mu, sigma) of drop heights x = h0/l_c, honouring the cut at the stability limit.
 
@@ -166,6 +170,8 @@ def fit_initial(x, cut=DEFAULT_CUT) -> LogNormalFit:
     lx = np.log(x)
     n = x.size
     mu0, s0 = float(lx.mean()), float(lx.std())
+    if not s0 > MIN_LOG_SPREAD:  # sigma -> 0: no log-normal, and no standard errors
+        raise ValueError(f"the {n} drop heights do not spread (sd of log h0 = {s0:.3g}): a log-normal needs drops of different heights")
 
     def nll(p):
         # -log-likelihood in (mu, log sigma) without the terms free of them

@@ -1,0 +1,256 @@
+"""Bad config values stop the workflow at start-up, naming the key (before any job runs).
+
+The start-up checks are Snakemake's schema validation (workflow/schemas/config.schema.yaml, with
+jsonschema's draft 2020-12 validator) and rtgel.config.check_config (called from
+workflow/rules/common.smk); the fast tests call both the same way, without a workflow (the schema
+parsed once). The slow ones run `snakemake --dry-run` to show the same messages there.
+"""
+
+import copy
+from functools import lru_cache
+
+import pytest
+import yaml
+from jsonschema import Draft202012Validator
+
+from conftest import ROOT, run_snakemake
+from conftest import tiny_config as _tiny_config
+from rtgel.config import check_config
+from rtgel.config_values import check_config_files, key_path
+
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+NAN, INF = float("nan"), float("inf")
+
+
+@lru_cache(maxsize=1)
+def _schema_validator():
+    return Draft202012Validator(yaml.safe_load(SCHEMA.read_text()))
+
+
+@lru_cache(maxsize=1)
+def _tiny():
+    return _tiny_config()
+
+
+def tiny_config():
+    """A fresh copy of the tests' tiny configuration (read once)."""
+    return copy.deepcopy(_tiny())
+
+
+def start_up(cfg):
+    """What the workflow does with a config before any job: validate against the schema (the validator
+    Snakemake's `validate` uses), then cross-check."""
+    _schema_validator().validate(cfg)
+    check_config(cfg)
+
+
+def refusal(cfg) -> str:
+    with pytest.raises(Exception) as info:
+        start_up(cfg)
+    return str(info.value)
+
+
+def named(msg, path) -> bool:
+    """The message names the key: as rtgel.config does (shapes.h0_over_lc[1]) or as the schema's
+    validator does (instance['shapes']['h0_over_lc'][1])."""
+    return key_path(path) in msg or "instance" + "".join(f"[{p!r}]" for p in path) in msg
+
+
+def edited(path, value):
+    cfg = tiny_config()
+    *parents, last = path
+    node = cfg
+    for key in parents:
+        node = node[key]
+    node[last] = value
+    return cfg
+
+
+def _numeric_leaves(node, path=()):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _numeric_leaves(v, path + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _numeric_leaves(v, path + (i,))
+    elif isinstance(node, (int, float)) and not isinstance(node, bool):
+        yield path, node
+
+
+NUMERIC_KEYS = list(_numeric_leaves(tiny_config()))
+INTEGER_KEYS = [(p, v) for p, v in NUMERIC_KEYS if isinstance(v, int)]
+
+
+# ------------------------------------------------------------------ the issue's cases, one test each
+
+
+@pytest.mark.parametrize("path, value, key", [
+    (("experiments", "fig1_vps8", "R_m"), INF, "experiments.fig1_vps8.R_m"),
+    (("fem", "alpha_max"), INF, "fem.alpha_max"),
+    (("shapes", "h0_over_lc"), [0.5, NAN], "shapes.h0_over_lc[1]"),
+    (("fit", "ci_level"), NAN, "fit.ci_level"),
+    (("figures", "stretching", "G_Pa"), INF, "figures.stretching.G_Pa"),
+])
+def test_yaml_nan_and_inf_are_refused_naming_the_key(path, value, key):
+    """`.nan`/`.inf` pass exclusiveMinimum/maximum (every comparison with NaN is false)."""
+    msg = refusal(edited(path, value))
+    assert key in msg and "finite" in msg
+
+
+@pytest.mark.parametrize("path, value", [
+    (("instability", "n_omega1"), 5.0), (("shapes", "n_profile_points"), 41.0), (("fem", "mesh", "order"), 2.0),
+])
+def test_integer_key_written_as_float_is_refused(path, value):
+    """jsonschema counts 5.0 as an integer; the jobs then fail with a TypeError."""
+    msg = refusal(edited(path, value))
+    assert key_path(path) in msg and "integer" in msg
+
+
+@pytest.mark.parametrize("path, value", [
+    (("fit", "alpha_tilde_bounds"), [60.0, 0.001]),
+    (("fit", "fem_alpha_range"), [6.0, 0.0]),
+    (("instability", "omega1_rpm_range"), [1000.0, 100.0]),
+])
+def test_reversed_pair_is_refused(path, value):
+    """A reversed alpha~ bracket made every fit_G job write NaN alpha~ and G."""
+    msg = refusal(edited(path, value))
+    assert key_path(path) in msg and "increasing" in msg
+
+
+@pytest.mark.parametrize("path, value, words", [
+    (("figures", "drop_to_hair", "experiment"), "nope", ["figures.drop_to_hair.experiment", "'nope'"]),
+    (("figures", "drop_to_hair", "experiment"), "fig2_pdms", ["figures.drop_to_hair.experiment", "omega2_rpm"]),
+    (("figures", "stretching", "experiment"), "nope", ["figures.stretching.experiment", "'nope'"]),
+    (("figures", "drop_to_hair", "G_from"), "nope", ["figures.drop_to_hair.G_from", "hair set"]),
+    (("plotting", "fem_vs_model", "dataset"), "nope", ["plotting.fem_vs_model.dataset", "hair set"]),
+    (("fit", "initial"), "nope", ["fit.initial", "drop set"]),
+    (("plotting", "stretching", "shown_h0_over_lc"), 5.0, ["plotting.stretching.shown_h0_over_lc", "figures.stretching.h0_over_lc"]),
+    (("figures", "stretching", "omega_steps_rpm"), [300.0, 600.0], ["omega_steps_rpm", "omega1_rpm"]),
+])
+def test_unresolved_cross_reference_is_named(path, value, words):
+    """A figure's experiment, hair set or drop is resolved at start-up, not by a KeyError in a rule."""
+    msg = refusal(edited(path, value))
+    assert all(w in msg for w in words), msg
+
+
+def test_unknown_melt_of_an_experiment_is_named():
+    cfg = tiny_config()
+    cfg["experiments"]["fig1_vps8"]["melt"] = "honey"
+    assert "experiments.fig1_vps8.melt" in refusal(cfg)
+
+
+def test_G_fit_fem_without_the_fem_is_refused():
+    cfg = edited(("fit", "use_fem"), False)
+    cfg["fit"]["beta_source"] = "shapes"
+    cfg["figures"]["drop_to_hair"]["G_fit"] = "fem"
+    assert "figures.drop_to_hair.G_fit" in refusal(cfg)
+
+
+def test_h0_values_sharing_a_job_key_are_refused():
+    """0.5 and 0.5000001 both format to the FEM job key h0.5 (%g): one curve would stand for two drops."""
+    msg = refusal(edited(("shapes", "h0_over_lc"), [0.5, 0.5000001]))
+    assert "shapes.h0_over_lc" in msg and "'h0.5'" in msg
+
+
+@pytest.mark.parametrize("path, value", [
+    (("shapes", "h0_over_lc"), [0.5, 0.5]),
+    (("figures", "stretching", "h0_over_lc"), [0.75, 0.75]),
+    (("figures", "drop_to_hair", "h0_over_lc"), [1.0, 1.0]),
+    (("figures", "stretching", "omega_steps_rpm"), [600.0, 600.0]),
+    (("cylinders_R_m",), [0.0636, 0.0636]),
+    (("fem", "save_alpha"), [2.0, 2.0]),
+])
+def test_duplicate_list_entries_are_refused(path, value):
+    """A repeated drop, speed or radius would give two rows with the same coordinate."""
+    assert "non-unique" in refusal(edited(path, value))
+
+
+@pytest.mark.parametrize("edit, words", [
+    (lambda c: c["fem"].update(alpha_step=0.3), ["fem.alpha_max", "alpha_step"]),
+    (lambda c: c["fem"].update(save_alpha=[1.25]), ["fem.save_alpha[0]", "requested alphas"]),
+    (lambda c: c["fem"]["mesh"].update(maxh_min=1.0), ["fem.mesh.maxh_min", "maxh_max"]),
+    (lambda c: c["shapes"].update(h0_over_lc=[0.5, 3.0]), ["3.0", "maximum"]),
+])
+def test_fem_and_shape_settings_that_a_job_would_drop_or_fail_on(edit, words):
+    """Before: the alpha grid failed in every FEM job, an off-grid save alpha was silently not saved, a floor
+    above the cap was silently ignored, a drop above the stability limit failed in the shapes job."""
+    cfg = tiny_config()
+    edit(cfg)
+    msg = refusal(cfg)
+    assert all(w in msg for w in words), msg
+
+
+def test_measurement_named_paper_is_refused(tmp_path):
+    """'paper' as an initial set means the paper's mu, sigma: a drop file of that name would be ambiguous."""
+    path = tmp_path / "d.csv"
+    path.write_text("h0_over_lc\n1.0\n1.2\n")
+    cfg = tiny_config()
+    cfg["measurements"] = [{"name": "paper", "path": str(path), "kind": "drops", "experiment": "fig1_vps8"}]
+    assert "'paper' is reserved" in refusal(cfg)
+
+
+def test_duplicate_key_in_the_config_file_is_refused(tmp_path):
+    """YAML keeps the last of two equal keys: a second fig1_vps8 would silently replace the first."""
+    text = yaml.safe_dump(tiny_config(), sort_keys=False)
+    text = text.replace("experiments:\n", "experiments:\n  fig1_vps8:\n    melt: PDMS\n    R_m: 0.03\n    omega1_rpm: 100.0\n", 1)
+    path = tmp_path / "config.yaml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=r"line \d+: config: key 'fig1_vps8' appears twice"):
+        check_config_files([path])
+
+
+def test_shipped_config_file_has_no_duplicate_key():
+    check_config_files([ROOT / "config.yaml"])
+
+
+def test_the_schema_validator_alone_takes_5_0_as_an_integer():
+    """Why rtgel.config_values re-reads the schema strictly: the validator Snakemake uses accepts 5.0 where
+    the schema says integer (and NaN where it says a positive number)."""
+    _schema_validator().validate(edited(("instability", "n_omega1"), 5.0))
+    _schema_validator().validate(edited(("experiments", "fig1_vps8", "R_m"), NAN))
+
+
+# ------------------------------------------------------------------ the principles, over every key
+
+
+@pytest.mark.parametrize("path", [p for p, _ in NUMERIC_KEYS], ids=[key_path(p) for p, _ in NUMERIC_KEYS])
+def test_every_number_must_be_finite_naming_its_key(path):
+    """Principle: every number from the config is checked finite before any job runs, with the key named."""
+    msg = refusal(edited(path, NAN))
+    assert named(msg, path), msg
+
+
+@pytest.mark.parametrize("path", [p for p, _ in INTEGER_KEYS], ids=[key_path(p) for p, _ in INTEGER_KEYS])
+def test_every_integer_must_be_an_int_naming_its_key(path):
+    """Principle: integers are integers (a count written 5.0 is refused, not truncated or failed on in a job)."""
+    value = dict(INTEGER_KEYS)[path]
+    msg = refusal(edited(path, float(value)))
+    assert named(msg, path) and "integer" in msg, msg
+
+
+def test_the_tiny_and_shipped_configs_pass():
+    """The checks refuse only bad input: the configurations the tests and the paper's run use pass."""
+    from conftest import load_config
+
+    start_up(tiny_config())
+    start_up(load_config())
+
+
+# ------------------------------------------------------------------ the same at workflow start-up
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("edit, words", [
+    (lambda c: c["experiments"]["fig1_vps8"].update(R_m=INF), ["experiments.fig1_vps8.R_m", "finite"]),
+    (lambda c: c["instability"].update(n_omega1=5.0), ["instability.n_omega1", "integer"]),
+    (lambda c: c["fit"].update(alpha_tilde_bounds=[60.0, 0.001]), ["fit.alpha_tilde_bounds", "increasing"]),
+    (lambda c: c["figures"]["drop_to_hair"].update(experiment="nope"), ["figures.drop_to_hair.experiment", "'nope'"]),
+])
+def test_dry_run_stops_at_start_up_naming_the_key(tmp_path, edit, words):
+    """Before: a dry run passed (and a real one ran jobs, writing NaN, or failed late without the key)."""
+    cfg = copy.deepcopy(tiny_config())
+    edit(cfg)
+    proc = run_snakemake(tmp_path, cfg, "-n", "all", check=False)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and all(w in out for w in words), out[-2000:]
+    assert not (tmp_path / "results").exists()
