@@ -65,7 +65,7 @@ def _check_distinct_rows(path, ids, omega2):
     for k, key in enumerate(zip(ids, [None] * ids.size if omega2 is None else omega2), start=1):
         if key in seen:
             at = "" if key[1] is None else f" at omega2_rpm {key[1]:g}"
-            raise MeasurementError(path, f"drop {key[0]!r}{at} is also in row {seen[key]}: one row per drop and speed step", row=k)
+            raise MeasurementError(path, f"drop {str(key[0])!r}{at} is also in row {seen[key]}: one row per drop and speed step", row=k)
         seen[key] = k
 
 
