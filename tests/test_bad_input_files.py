@@ -177,3 +177,33 @@ def test_valid_patterns_have_an_estimate():
     for y in (read_heights(EXAMPLE, lc_m=LC_M), synthetic):
         for model in MODELS:
             assert estimate_problem(fit_pattern(y, 0.29, LC_M, model=model)) is None
+
+
+# ------------------------------------------------------------------ through the workflow's fit_G rule
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model", MODELS)
+def test_fit_G_of_a_declared_file_with_an_absurd_height(tmp_path, model):
+    """Before: G_<name>.nc written full of NaN (exit 0). Now the robust model (default) writes finite alpha~ and G,
+    the exact one's NaN beside them with its reason; with fit.model exact the job fails naming file and row,
+    and no G_<name>.nc is left."""
+    import xarray as xr
+
+    from conftest import run_snakemake
+
+    cfg, path = _declare(tmp_path, open(EXAMPLE).read() + "1000000\n")
+    cfg["fit"].update(use_fem=False, model=model)
+    target = "results/fits/G_mine.nc"
+    proc = run_snakemake(tmp_path / "run", cfg, target, check=False)
+    out = tmp_path / "run" / target
+    if model == "robust":
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        with xr.open_dataset(out) as ds:
+            assert np.isfinite([float(ds[v]) for v in ("alpha_tilde_eq3", "G_eq3", "G_eq3_low", "G_eq3_high")]).all()
+            assert "row 41" in ds.attrs["no_estimate_exact"]
+    else:
+        assert proc.returncode != 0 and not out.exists()
+        log = (tmp_path / "run" / "results" / "logs").glob("fit_G_mine*")
+        text = proc.stdout + proc.stderr + "".join(p.read_text() for p in log)
+        assert "row 41" in text and str(path) in text

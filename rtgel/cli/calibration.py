@@ -170,10 +170,20 @@ def _melt(args):
     path = Path(args.config)
     if not path.is_file():
         raise ValueError(f"--melt {args.melt} needs the config's melts: no {path} (pass --config or --rho/--gamma)")
-    melts = (yaml.safe_load(path.read_text()) or {}).get("melts", {})
+    try:
+        cfg = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise ValueError(f"--melt {args.melt}: {path} is not readable YAML ({str(exc).splitlines()[0]})") from None
+    melts = cfg.get("melts") if isinstance(cfg, dict) else None
+    if not isinstance(melts, dict):
+        raise ValueError(f"--melt {args.melt}: {path} has no melts section")
     if args.melt not in melts:
         raise ValueError(f"unknown melt {args.melt!r}: {path} has {sorted(melts)}")
-    return melts[args.melt]["rho_kg_per_m3"], melts[args.melt]["gamma_N_per_m"]
+    melt = melts[args.melt]
+    missing = [k for k in ("rho_kg_per_m3", "gamma_N_per_m") if not isinstance(melt, dict) or k not in melt]
+    if missing:
+        raise ValueError(f"--melt {args.melt}: {path}'s melts.{args.melt} has no {' or '.join(missing)}")
+    return melt["rho_kg_per_m3"], melt["gamma_N_per_m"]
 
 
 def predict(args) -> dict:

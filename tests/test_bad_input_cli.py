@@ -1,0 +1,163 @@
+"""Bad command-line input: exit 2 with a one-line message naming the option (or the file), never exit 0
+with NaN where a number was asked for."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+from rtgel.cli import build_parser, main
+
+EXAMPLE = str(ROOT / "data" / "example_hairs.csv")
+DROPS = str(ROOT / "data" / "synthetic_drops_fig2_pdms.csv")
+#: Arguments that make each command's parse succeed, so that one bad option is the only error.
+BASE_ARGS = {
+    "fit-hairs": [EXAMPLE],
+    "fit-drops": [DROPS],
+    "predict": ["--G", "40", "--omega2", "1000"],
+    "fem-threshold": ["--kH", "2"],
+}
+
+
+def exit_code(argv):
+    """main's exit code, whether argparse exits (usage error) or main returns."""
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return exc.code
+
+
+def _numeric_options():
+    """(command, option) for every option of the fit, calibration and FEM commands that takes a number."""
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.choices and "fit-hairs" in a.choices)
+    for command in BASE_ARGS:
+        for action in sub.choices[command]._actions:
+            if action.option_strings and action.type is not None and action.type is not str:
+                yield command, action.option_strings[-1]
+
+
+NUMERIC_OPTIONS = list(_numeric_options())
+
+
+# ------------------------------------------------------------------ the issue's cases
+
+
+@pytest.mark.parametrize("args, option", [
+    (["--mu", "nan"], "--mu"),
+    (["--omega2", "nan"], "--omega2"),
+    (["--g-eff", "inf"], "--g-eff"),
+    (["--lc-mm", "-0.4"], "--lc-mm"),
+    (["--level", "0"], "--level"),
+    (["--level", "1.5"], "--level"),
+    (["--sigma", "-1"], "--sigma"),
+    (["--beta", "2"], "--beta"),
+    (["--cut", "inf"], "--cut"),
+])
+def test_fit_hairs_bad_option_is_named(args, option, capsys):
+    """Before: --mu nan gave a root finder's message, --omega2 nan and --g-eff inf exit 0 with G nan or inf,
+    --lc-mm -0.4 blamed the hair heights, --level 0 was accepted and --level 1.5 failed without the option."""
+    assert exit_code(["fit-hairs", EXAMPLE, *args]) == 2
+    err = capsys.readouterr().err
+    assert f"argument {option}:" in err and "hair heights" not in err
+
+
+def test_the_message_is_one_line_after_the_usage():
+    """Through `python -m rtgel`: exit 2, the last line of stderr names the option, nothing on stdout."""
+    proc = subprocess.run([sys.executable, "-m", "rtgel", "fit-hairs", EXAMPLE, "--lc-mm", "-0.4"],
+                          capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.strip().splitlines()[-1] == (
+        "python -m rtgel fit-hairs: error: argument --lc-mm: must be a positive finite number, got -0.4")
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--omega2", "300"], "--omega2 (300 rpm) must exceed --omega1 (400 rpm)"),
+    (["--omega2", "1000", "--g-eff", "5"], "pass --g-eff or --omega2, not both"),
+])
+def test_fit_hairs_inconsistent_process_is_named(args, words, capsys):
+    assert exit_code(["fit-hairs", EXAMPLE, *args]) == 2
+    assert words in capsys.readouterr().err
+
+
+def _outlier_file(tmp_path):
+    path = tmp_path / "outlier.csv"
+    path.write_text(open(EXAMPLE).read() + "1000000\n")
+    return str(path)
+
+
+def test_fit_hairs_absurd_height_robust_gives_finite_numbers(tmp_path, capsys):
+    """One height of 1e6 mm among 40 good ones: the robust model (default) gives a finite alpha~ and G."""
+    assert exit_code(["fit-hairs", _outlier_file(tmp_path), "--omega2", "1000", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert all(isinstance(r[k], float) for k in ("alpha_tilde", "alpha_tilde_low", "alpha_tilde_high", "G_Pa", "G_low_Pa", "G_high_Pa"))
+
+
+def test_fit_hairs_absurd_height_exact_is_refused(tmp_path, capsys):
+    """--model exact: before, exit 0 with alpha~ nan and G nan [nan, inf]; now exit 2 naming file and row."""
+    path = _outlier_file(tmp_path)
+    assert exit_code(["fit-hairs", path, "--omega2", "1000", "--model", "exact"]) == 2
+    out = capsys.readouterr()
+    assert out.out == "" and path in out.err and "row 41" in out.err
+
+
+@pytest.mark.parametrize("content, words", [
+    ("h_mm\n0.7\n", "1 height: a fit needs at least 2"),
+    ("h_mm\n1e-300\n2e-300\n3e-300\n", "below 1e-06 l_c"),
+    ("h_over_lc\n0.01\n0.02\n0.015\n", "fit no hair of the pattern"),
+])
+def test_fit_hairs_file_that_gives_no_fit_is_named(tmp_path, content, words, capsys):
+    """Before: one hair gave an error without the file; 1e-300 mm a root finder's message ('f(a) and f(b) must
+    have different signs'); hairs below every drop an alpha~ of 1 made of contamination."""
+    path = tmp_path / "h.csv"
+    path.write_text(content)
+    assert exit_code(["fit-hairs", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert str(path) in err and words in err
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["fit-drops", DROPS, "--level", "1"], "--level"),
+    (["fit-drops", DROPS, "--rel-err", "nan"], "--rel-err"),
+    (["fit-drops", DROPS, "--lc-mm", "0"], "--lc-mm"),
+    (["fit-drops", DROPS, "--g-eff", "-9.8"], "--g-eff"),
+    (["predict", "--G", "nan", "--omega2", "1000"], "--G"),
+    (["predict", "--G", "40", "--target-alpha-tilde", "inf"], "--target-alpha-tilde"),
+    (["predict", "--G", "40", "--omega2", "1000", "--mu", "inf"], "--mu"),
+])
+def test_calibration_commands_bad_option_is_named(argv, option, capsys):
+    assert exit_code(argv) == 2
+    assert f"argument {option}:" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ the principle, over every numeric option
+
+
+@pytest.mark.parametrize("command, option", NUMERIC_OPTIONS, ids=[f"{c} {o}" for c, o in NUMERIC_OPTIONS])
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
+def test_every_numeric_option_refuses_non_finite_values_naming_it(command, option, value, capsys):
+    """Principle: every number from the command line is checked finite before any work, with the option named
+    and exit code 2 (argparse's code for bad usage)."""
+    assert exit_code([command, *BASE_ARGS[command], option, value]) == 2
+    assert option in capsys.readouterr().err
+
+
+def test_the_principle_covers_the_options_of_the_issue():
+    names = {o for _, o in NUMERIC_OPTIONS}
+    assert {"--mu", "--omega2", "--g-eff", "--lc-mm", "--level", "--G", "--kH", "--rel-err"} <= names
+
+
+@pytest.mark.parametrize("text, words", [
+    ("melts: [\n", "is not readable YAML"),
+    ("fit: {}\n", "has no melts section"),
+    ("melts:\n  PDMS: {gamma_N_per_m: 0.02}\n", "melts.PDMS has no rho_kg_per_m3"),
+    ("melts:\n  PDMS: {gamma_N_per_m: .nan, rho_kg_per_m3: 1030}\n", "gamma_N_per_m must be positive and finite"),
+])
+def test_predict_melt_from_a_bad_config_is_named(tmp_path, text, words, capsys):
+    """Before: a YAML traceback, or a KeyError traceback for a melt without its density."""
+    path = tmp_path / "config.yaml"
+    path.write_text(text)
+    assert exit_code(["predict", "--G", "40", "--omega2", "1000", "--melt", "PDMS", "--config", str(path)]) == 2
+    assert words in capsys.readouterr().err
