@@ -146,7 +146,11 @@ def select_beta(beta_ds, source, value):
     if source == "fem":
         if "beta_fem_ref" not in beta_ds:
             raise ValueError("fit.beta_source is fem but the beta dataset has no FEM beta (fit.use_fem false?)")
-        return float(beta_ds["beta_fem_ref"]), f"FEM least squares at h0/l_c = {float(beta_ds['reference_h0_over_lc']):.4g}"
+        beta = float(beta_ds["beta_fem_ref"])
+        if not np.isfinite(beta):  # too few converged FEM points in the alpha range at the reference drop
+            raise ValueError(f"fit.beta_source is fem but the FEM gives no beta at h0/l_c = {float(beta_ds['reference_h0_over_lc']):.4g}: "
+                             f"too few converged FEM points in fit.fem_alpha_range {beta_ds.attrs['alpha_range']}")
+        return beta, f"FEM least squares at h0/l_c = {float(beta_ds['reference_h0_over_lc']):.4g}"
     if source == "value":
         return float(value), "configured value"
     raise ValueError(f"unknown beta source {source!r}")

@@ -169,6 +169,17 @@ def test_fit_options_that_give_no_answer_are_refused(options, words):
         fit_pattern(read_heights(EXAMPLE, lc_m=LC_M), 0.29, LC_M, **options)
 
 
+def test_fem_beta_without_converged_points_is_refused():
+    """beta_source fem with no converged FEM point in fit.fem_alpha_range gave beta NaN to every G fit."""
+    import xarray as xr
+
+    from rtgel.fits import select_beta
+
+    ds = xr.Dataset({"beta_fem_ref": ((), np.nan), "reference_h0_over_lc": ((), 0.9)}, attrs={"alpha_range": [0.0, 0.1]})
+    with pytest.raises(ValueError, match=r"no beta at h0/l_c = 0\.9.*fit\.fem_alpha_range"):
+        select_beta(ds, "fem", None)
+
+
 def test_valid_patterns_have_an_estimate():
     """Principle check against over-refusal: the shipped example and a synthetic pattern of the paper's
     parameters (Fig. 4B, alpha~ = 1.93) fit with both models without a refusal."""
