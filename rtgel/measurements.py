@@ -30,7 +30,7 @@ MIN_HEIGHT_OVER_LC = 1e-6
 #: Fewest heights a fit takes (a log-normal or an alpha~ with its interval from a single height is no fit).
 MIN_FIT_HEIGHTS = 2
 
-#: Column names recognised without a declared unit, and their units (first match wins).
+#: Column names recognised without a declared unit, and their units (a header with two of them needs a declared column).
 KNOWN_COLUMNS = {"h_over_lc": DIMENSIONLESS, "h0_over_lc": DIMENSIONLESS, "h_mm": "mm", "h0_mm": "mm", "h_um": "um", "h_m": "m"}
 
 
@@ -155,7 +155,7 @@ def read_heights(path, column=None, unit=None, lc_m=None, min_count=1):
     for k, (line, ln) in enumerate(rows, start=1):
         cells = next(csv.reader([ln]))
         if len(cells) > len(header):
-            raise MeasurementError(path, f"{len(cells)} cells but {len(header)} columns in the header: a decimal comma "
+            raise MeasurementError(path, f"{len(cells)} cells in a row under a header of {len(header)}: a decimal comma "
                                          "(0,718)? Write decimals with a point", row=k, line=line)
         if idx >= len(cells):
             raise MeasurementError(path, f"no value in column {column!r}", row=k, line=line)

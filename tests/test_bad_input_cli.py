@@ -82,6 +82,11 @@ def test_fit_hairs_inconsistent_process_is_named(args, words, capsys):
     assert words in capsys.readouterr().err
 
 
+def test_predict_slow_down_is_named(capsys):
+    assert exit_code(["predict", "--G", "40", "--omega2", "300"]) == 2
+    assert "--omega2 (300 rpm) must exceed --omega1 (400 rpm)" in capsys.readouterr().err
+
+
 def _outlier_file(tmp_path):
     path = tmp_path / "outlier.csv"
     path.write_text(open(EXAMPLE).read() + "1000000\n")

@@ -188,6 +188,8 @@ def _melt(args):
 
 def predict(args) -> dict:
     rho, gamma = _melt(args)
+    if args.omega2 is not None and not args.omega2 > args.omega1:
+        raise ValueError(f"--omega2 ({args.omega2:g} rpm) must exceed --omega1 ({args.omega1:g} rpm): the hairs form on a speed-up")
     fem = _fem_surface(args.fem, required=args.model == "fem")
     base = params.Experiment(gamma, rho, args.R, args.omega1)
     dist = dict(mu=args.mu, sigma=args.sigma, cut=args.cut)
