@@ -197,6 +197,10 @@ def _check_measurements(cfg):
     dup = {n for n in names if names.count(n) > 1}
     if dup:
         raise ValueError(f"config: measurements: duplicate names {sorted(dup)}")
+    folded = [n.casefold() for n in names]  # results/fits/G_<name>.nc: one file on a case-insensitive disk
+    same = sorted(n for n, f in zip(names, folded) if folded.count(f) > 1)
+    if same:
+        raise ValueError(f"config: measurements: names {same} differ only in case (their result files would collide)")
     if PAPER_INITIAL in names:
         raise ValueError(f"config: measurements: the name {PAPER_INITIAL!r} is reserved (an initial set of {PAPER_INITIAL!r} "
                          "means the paper's mu, sigma); rename the measurement")

@@ -189,6 +189,16 @@ def test_measurement_named_paper_is_refused(tmp_path):
     assert "'paper' is reserved" in refusal(cfg)
 
 
+@pytest.mark.parametrize("names, words", [(["mine", "mine"], "duplicate names"), (["Mine", "mine"], "differ only in case")])
+def test_measurements_sharing_a_result_file_are_refused(tmp_path, names, words):
+    """Two declared files named alike would write one results/fits/G_<name>.nc (a case-insensitive disk folds case)."""
+    path = tmp_path / "h.csv"
+    path.write_text("h_over_lc\n1.0\n1.2\n")
+    cfg = tiny_config()
+    cfg["measurements"] = [{"name": n, "path": str(path), "kind": "hairs", "experiment": "fig1_vps8"} for n in names]
+    assert words in refusal(cfg)
+
+
 def test_duplicate_key_in_the_config_file_is_refused(tmp_path):
     """YAML keeps the last of two equal keys: a second fig1_vps8 would silently replace the first."""
     text = yaml.safe_dump(tiny_config(), sort_keys=False)
