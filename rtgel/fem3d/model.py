@@ -1,0 +1,183 @@
+"""The incompressible neo-Hookean wedge of the hexagonal cell (the 3D check of paper Figs. 2-3).
+
+The axisymmetric model's formulation (rtgel.fem.neohooke, docs/physics.md) in 3D, lengths in l_c,
+G = 1: W = (1/2)(tr C - 3), F = I + grad u, Taylor-Hood P2/P1 (u, p), the Lagrangian
+
+    L(u, p) = integral over the wedge of [ W(F) - p (det F - 1) - b u_z ] dV,  b = alpha l_c / h0,
+
+and Newton with chord reuse and the bordered solve of rtgel.fem.newton, so the load continuation of
+rtgel.fem.continuation runs on it unchanged. Boundary conditions (rtgel.fem3d.wedge): base bonded,
+u_y = 0 on the plane y = 0 (a Dirichlet condition on one component); on the 30-degree plane and the
+outer boundary the normal displacement is held by a penalty (kappa/2) (u . n)^2, kappa = 1e7 G / l_c,
+so that the walls' normal slip is (traction) / kappa, about 2e-6 l_c at alpha = 8.
+The stretch is the axisymmetric one (rtgel.fem.neohooke.NeoHookeanCell.stretch): lambda = h / h0,
+h = h0 + u_z(tip) - u_z(film surface at the edge midpoint, r = a).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rtgel.fem.newton import NewtonSettings, SaddlePointNewton
+
+#: Normal-constraint penalty (G / l_c): the walls' normal slip is traction / PENALTY.
+PENALTY = 1e7
+
+
+def _normals(wedge):
+    """Unit outward normals of the penalised walls: the 30-degree plane and the outer boundary."""
+    import ngsolve as ng
+
+    s, c = np.sin(np.radians(30.0)), np.cos(np.radians(30.0))
+    if wedge.outer == "hexagon":
+        outer = ng.CF((1.0, 0.0, 0.0))
+    else:
+        rho = ng.sqrt(ng.x * ng.x + ng.y * ng.y)
+        outer = ng.CF((ng.x / rho, ng.y / rho, 0.0))
+    return wedge.mesh.BoundaryCF({"sym30": ng.CF((-s, c, 0.0)), "outer": outer}, default=ng.CF((0.0, 0.0, 0.0)))
+
+
+class WedgeCell(SaddlePointNewton):
+    """The discrete saddle-point problem of the wedge, with its state (u, p) and load alpha.
+
+    The interface of rtgel.fem.neohooke.NeoHookeanCell that rtgel.fem.continuation uses: set_alpha,
+    body_force, stretch, tip and edge displacements, volume_change, progress, the tip functional.
+    """
+
+    def __init__(self, wedge, newton: NewtonSettings | None = None, penalty: float = PENALTY):
+        import ngsolve as ng
+
+        self.cell = wedge
+        mesh = wedge.mesh
+        k = wedge.spec.order
+        V = ng.VectorH1(mesh, order=k, dirichlet="base", dirichlety="sym0")
+        self.fes = V * ng.H1(mesh, order=k - 1)
+        gf = ng.GridFunction(self.fes)
+        self.u, self.p = gf.components
+        load = ng.Parameter(0.0)
+        (u, p) = self.fes.TrialFunction()
+        F = ng.Id(3) + ng.Grad(u)
+        energy = 0.5 * (ng.Trace(F.trans * F) - 3) - p * (ng.Det(F) - 1) - load * u[2]
+        normal = _normals(wedge)
+        form = ng.BilinearForm(self.fes, symmetric=False)
+        form += ng.Variation(energy.Compile() * ng.dx)
+        form += ng.Variation((0.5 * penalty * (u * normal) ** 2) * ng.ds("sym30|outer"))
+        (v, _) = self.fes.TestFunction()
+        force = ng.LinearForm(self.fes)
+        force += v[2] * ng.dx
+        force.Assemble()
+        super().__init__(form, gf, load, force, newton, condense=False)
+        self.element = "taylor_hood"
+        self.reference_volume = ng.Integrate(ng.CF(1.0) * ng.dx, mesh)
+        Fg = ng.Id(3) + ng.Grad(self.u)
+        self._J = ng.Det(Fg)
+        self._I1 = ng.Trace(Fg.trans * Fg)
+        self._points = {name: mesh(*getattr(wedge, name)) for name in ("tip", "edge", "corner")}
+        self._points.update(foot_0=mesh(*wedge.foot(0.0)), foot_30=mesh(*wedge.foot(30.0)))
+        self.tip_vector = self._point_functional(wedge.tip)
+
+    element_description = "Taylor-Hood P2/P1"
+
+    # -- load (as NeoHookeanCell) ----------------------------------------------------------------
+
+    @property
+    def h0(self) -> float:
+        return self.cell.h0
+
+    def body_force(self, alpha: float) -> float:
+        """alpha = rho g_eff h0 / G (Eq. 1) as the body force density in l_c units, alpha l_c / h0."""
+        return alpha / self.h0
+
+    def set_alpha(self, alpha: float) -> None:
+        self.load.Set(self.body_force(alpha))
+
+    @property
+    def alpha(self) -> float:
+        return self.load.Get() * self.h0
+
+    def displacement_functional(self, control: str):
+        """Only the tip displacement is offered for displacement control."""
+        if control != "tip":
+            raise ValueError("the wedge offers tip control only")
+        return self.tip_vector
+
+    def _point_functional(self, point):
+        """The vector e with e . vec = u_z(point) at a mesh vertex (unit dofs of the elements around it)."""
+        import ngsolve as ng
+
+        mesh = self.cell.mesh
+        mp = mesh(*point)
+        pts = np.array([v.point for v in mesh.vertices])
+        vnr = int(np.argmin(np.linalg.norm(pts - np.asarray(point), axis=1)))
+        e = self.gf.vec.CreateVector()
+        e[:] = 0.0
+        probe = ng.GridFunction(self.fes)
+        dofs = set()
+        for el in mesh[ng.NodeId(ng.VERTEX, vnr)].elements:
+            dofs.update(self.fes.GetDofNrs(ng.ElementId(ng.VOL, el.nr)))
+        for d in sorted(d for d in dofs if d >= 0):
+            probe.vec[:] = 0.0
+            probe.vec[d] = 1.0
+            val = probe.components[0](mp)[2]
+            if abs(val) > 1e-14:
+                e[d] = val
+        return e
+
+    # -- observables -------------------------------------------------------------------------------
+
+    def displacement_at(self, name: str):
+        """u (3 components) at the tip, the film surface's edge midpoint or corner, or just outside
+        the foot at 0 or 30 degrees (foot_0, foot_30)."""
+        return np.asarray(self.u(self._points[name]), float)
+
+    def tip_displacement(self) -> float:
+        return float(self.displacement_at("tip")[2])
+
+    def edge_displacement(self) -> float:
+        return float(self.displacement_at("edge")[2])
+
+    def corner_displacement(self) -> float:
+        return float(self.displacement_at("corner")[2])
+
+    def stretch(self) -> float:
+        """lambda = h / h0, h the tip height above the film surface at the edge midpoint (r = a)."""
+        return (self.h0 + self.tip_displacement() - self.edge_displacement()) / self.h0
+
+    def volume_change(self) -> float:
+        """Relative change of the wedge's volume, (integral of (det F - 1)) / (integral of 1)."""
+        import ngsolve as ng
+
+        return float(ng.Integrate((self._J - 1) * ng.dx, self.cell.mesh) / self.reference_volume)
+
+    def wall_normal_displacement(self) -> float:
+        """Largest |u . n| over the vertices of the symmetry planes and the outer wall (l_c)."""
+        import ngsolve as ng
+
+        mesh = self.cell.mesh
+        normal = _normals(self.cell)
+        worst = 0.0
+        for el in mesh.Elements(ng.BND):
+            if el.mat in ("sym0", "sym30", "outer"):
+                n0 = ng.CF((0.0, 1.0, 0.0)) if el.mat == "sym0" else normal
+                for v in el.vertices:
+                    mp = mesh(*mesh[v].point, ng.BND)
+                    worst = max(worst, abs(float((self.u * n0)(mp))))
+        return worst
+
+    def energy_density_2W(self):
+        """2W/G in its isochoric form J^(-2/3) tr C - 3 (as NeoHookeanCell.energy_density_2W)."""
+        import ngsolve as ng
+
+        return self._I1 * ng.IfPos(self._J, self._J, 1e-12) ** (-2.0 / 3.0) - 3
+
+    def progress(self) -> dict:
+        """Element-mean det F range and largest mean stress at element centres, for the job log."""
+        import ngsolve as ng
+
+        mesh = self.cell.mesh
+        if getattr(self, "_centres", None) is None:
+            self._centres = mesh.MapToAllElements(ng.IntegrationRule(points=[(0.25, 0.25, 0.25)], weights=[1 / 6]), ng.VOL)
+            self._element_volume = np.asarray(ng.Integrate(ng.CF(1.0) * ng.dx, mesh, element_wise=True))
+        j_mean = np.asarray(ng.Integrate(self._J * ng.dx, mesh, element_wise=True)) / self._element_volume
+        sigma_m = np.asarray((self._I1 / (3 * self._J) - self.p)(self._centres)).ravel()
+        return dict(J_mean_min=float(j_mean.min()), J_mean_max=float(j_mean.max()), sigma_m_max=float(sigma_m.max()))
