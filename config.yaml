@@ -142,6 +142,17 @@ fem:
   newton: {}
   threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)
 
+# The 3D check of the axisymmetric cell (rtgel.fem3d, docs/physics.md#the-hexagonal-cell-in-3d): the
+# 30-degree wedge of the hexagonal unit cell and of the circle, against the axisymmetric curve (Taylor-Hood
+# on its default mesh), for a few drops. In `snakemake all` only (about 10 minutes of CPU).
+fem3d:
+  h0_over_lc: [1.0, 2.0]             # drops checked (Young-Laplace profiles, rtgel.pendant)
+  alpha_max: 8.0                     # requested alphas 0, alpha_step, ..., alpha_max
+  alpha_step: 1.0
+  film_height: 0.05                  # film below the drops (l_c), as fem.film_height
+  mesh: {}                           # overrides of rtgel.fem3d.wedge.WedgeSpec (empty: its defaults, ~30k dofs)
+  threads: 1                         # NGSolve threads
+
 # FEM runs of given drops for the figures (mesh and solver settings from fem above).
 figures:
   drop_to_hair:                   # Fig. 1A analogue: drops at Omega1 and the hairs they become at Omega2
@@ -186,6 +197,8 @@ plotting:
     shown_h0_over_lc: 2.1         # the drop of panel B
     drops_per_row: 3
     scale_bar_mm: 0.5
+    energy_colormap: magma
+  axisymmetry_check:              # 3D check of the axisymmetric cell (snakemake all)
     energy_colormap: magma
 
 # Archive and comparison of result sets (`snakemake archive`, `snakemake compare_reference`,

@@ -220,6 +220,31 @@ properties:
           reuse_contraction: {type: number, minimum: 0, maximum: 1}
       threads: {type: integer, minimum: 1}
 
+  fem3d:
+    type: object
+    additionalProperties: false
+    required: [h0_over_lc, alpha_max, alpha_step, film_height, mesh, threads]
+    properties:
+      h0_over_lc: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+      alpha_max: {$ref: "#/$defs/positive"}
+      alpha_step: {$ref: "#/$defs/positive"}
+      film_height: {$ref: "#/$defs/positive"}
+      mesh:
+        type: object
+        description: overrides of rtgel.fem3d.wedge.WedgeSpec (empty - its defaults)
+        additionalProperties: false
+        properties:
+          h_drop_rel: {$ref: "#/$defs/positive"}
+          h_min: {$ref: "#/$defs/positive"}
+          h_max: {$ref: "#/$defs/positive"}
+          h_core_rel: {type: number, exclusiveMinimum: 0, maximum: 1}
+          core_r: {type: number, minimum: 0}
+          core_z: {type: number, minimum: 0}
+          h_foot_rel: {type: number, exclusiveMinimum: 0, maximum: 1}
+          h_film: {$ref: "#/$defs/positive"}
+          order: {type: integer, minimum: 2, maximum: 4}
+      threads: {type: integer, minimum: 1}
+
   figures:
     type: object
     additionalProperties: false
@@ -309,6 +334,11 @@ properties:
         additionalProperties: false
         properties:
           inset_width: {type: number, exclusiveMinimum: 0, maximum: 1}
+      axisymmetry_check:
+        type: object
+        additionalProperties: false
+        properties:
+          energy_colormap: {type: string}
 
   archive:
     type: object
