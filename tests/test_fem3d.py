@@ -1,0 +1,102 @@
+"""The 3D wedge of the hexagonal cell (rtgel.fem3d): geometry, constraints, and the axisymmetric limit."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import run_snakemake
+from rtgel.fem.cell import CELL_RADIUS, FILM_HEIGHT
+from rtgel.pendant import pendant_drop
+
+#: A coarse wedge (about 8k dofs, seconds per curve) for the tests; the default mesh is 4x finer.
+COARSE = dict(h_drop_rel=0.2, h_min=0.05, h_max=0.3, h_film=0.4)
+
+
+@pytest.fixture(scope="module")
+def drop():
+    return pendant_drop(1.0, 101)
+
+
+def _spec():
+    from rtgel.fem3d.wedge import WedgeSpec
+
+    return WedgeSpec(**COARSE)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("outer", ["hexagon", "circle"])
+def test_wedge_volume_is_a_twelfth_of_the_cell(drop, outer):
+    """Reference: elementary geometry. The wedge is 1/12 of the cell: the film (the hexagon of
+    apothem a, area 2 sqrt(3) a^2, or the circle, pi a^2, times the film height) plus the drop
+    (its volume from the Young-Laplace integration, rtgel.pendant). The mesh's volume (curved P2
+    elements) agrees to the profile spline's accuracy; every named wall is present."""
+    import ngsolve as ng
+
+    from rtgel.fem3d.wedge import build_wedge
+
+    wedge = build_wedge(drop.r, drop.z, outer, spec=_spec())
+    a = CELL_RADIUS
+    area = 2 * math.sqrt(3) * a * a if outer == "hexagon" else math.pi * a * a
+    expected = (area * FILM_HEIGHT + drop.volume) / 12
+    assert ng.Integrate(ng.CF(1.0) * ng.dx, wedge.mesh) == pytest.approx(expected, rel=2e-4)
+    assert {"base", "sym0", "sym30", "outer", "surface"} <= set(wedge.mesh.GetBoundaries())
+
+
+@pytest.fixture(scope="module")
+def circle_curve(drop):
+    """The circle wedge's curve to alpha = 2 on the coarse mesh, with its problem."""
+    from rtgel.fem.continuation import continuation
+    from rtgel.fem3d.model import WedgeCell
+    from rtgel.fem3d.wedge import build_wedge
+
+    problem = WedgeCell(build_wedge(drop.r, drop.z, "circle", spec=_spec()))
+    return continuation(problem, [0.0, 1.0, 2.0]), problem
+
+
+@pytest.mark.slow
+def test_circle_wedge_reproduces_the_axisymmetric_stretch(drop, circle_curve):
+    """Reference: the axisymmetric model (rtgel.fem, Taylor-Hood, its default mesh), which solves the
+    same problem in the circular cell exactly by symmetry. The coarse wedge's discretisation error
+    measured 1.1e-4 at alpha = 2 (and 4e-5 at alpha = 6 on the default wedge mesh); the tolerance 5e-4
+    leaves room for meshing differences, while a lost wall constraint changes lambda by percents."""
+    from rtgel.fem.curves import solve_drop
+
+    curve, _ = circle_curve
+    axi = solve_drop(drop.r, drop.z, [0.0, 1.0, 2.0], element="taylor_hood")
+    assert curve.message == "all requested alphas reached"
+    np.testing.assert_allclose(curve.array("stretch"), axi.stretch.values, rtol=5e-4)
+    assert curve.array("stretch")[-1] > 1.15  # the load did stretch the drop
+
+
+@pytest.mark.slow
+def test_walls_hold_and_volume_is_conserved(circle_curve):
+    """Reference: the boundary conditions and incompressibility. The symmetry walls' normal
+    displacement is the penalty's slip, traction / 1e7 (below 1e-5 l_c at alpha = 2, against a tip
+    displacement of 0.17 l_c); the cell's volume is conserved, integral of (det F - 1) ~ 0 (the mixed
+    form tests det F = 1 against the continuous pressures, so the total holds to solver tolerance)."""
+    curve, problem = circle_curve
+    assert problem.tip_displacement() > 0.1
+    assert problem.wall_normal_displacement() < 1e-5
+    assert np.max(np.abs(curve.array("volume_change"))) < 1e-7
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_rule_writes_the_check_and_its_figure(tmp_path, tiny):
+    """Reference: the dataset contract (rtgel.datasets.check_metadata: units and long names) and the
+    identity relative_difference = stretch_hex / stretch_axi - 1; the job log has one line per alpha
+    step of each of its three curves."""
+    from rtgel.datasets import check_metadata, read_dataset
+
+    run_snakemake(tmp_path, tiny, "results/figures/axisymmetry_check.png")
+    ds = read_dataset(tmp_path / "results/fem3d/lambda_alpha_hex.nc")
+    check_metadata(ds)
+    assert ds.stretch_hex.dims == ("h0_over_lc", "alpha")
+    np.testing.assert_allclose(ds.relative_difference, ds.stretch_hex / ds.stretch_axi - 1)
+    assert np.all(ds.stretch_hex.values[:, -1] > 1.0)
+    log = (tmp_path / "results/logs/fem3d_axisymmetry.log").read_text()
+    assert log.count("alpha 1: lambda") == 3
+    assert (tmp_path / "results/figures/axisymmetry_check.csv").stat().st_size > 0
