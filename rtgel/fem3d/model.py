@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rtgel.fem.neohooke import NeoHookeanCell
 from rtgel.fem.newton import NewtonSettings, SaddlePointNewton
 
 #: Normal-constraint penalty (G / l_c): the walls' normal slip is traction / PENALTY.
@@ -78,22 +79,14 @@ class WedgeCell(SaddlePointNewton):
 
     element_description = "Taylor-Hood P2/P1"
 
-    # -- load (as NeoHookeanCell) ----------------------------------------------------------------
+    # -- load: alpha = rho g_eff h0 / G (Eq. 1) as the body force alpha l_c / h0, as the axisymmetric cell
 
-    @property
-    def h0(self) -> float:
-        return self.cell.h0
-
-    def body_force(self, alpha: float) -> float:
-        """alpha = rho g_eff h0 / G (Eq. 1) as the body force density in l_c units, alpha l_c / h0."""
-        return alpha / self.h0
-
-    def set_alpha(self, alpha: float) -> None:
-        self.load.Set(self.body_force(alpha))
-
-    @property
-    def alpha(self) -> float:
-        return self.load.Get() * self.h0
+    h0 = NeoHookeanCell.h0
+    body_force = NeoHookeanCell.body_force
+    set_alpha = NeoHookeanCell.set_alpha
+    alpha = NeoHookeanCell.alpha
+    #: 2W/G in its isochoric form J^(-2/3) tr C - 3
+    energy_density_2W = NeoHookeanCell.energy_density_2W
 
     def displacement_functional(self, control: str):
         """Only the tip displacement is offered for displacement control."""
@@ -163,12 +156,6 @@ class WedgeCell(SaddlePointNewton):
                     mp = mesh(*mesh[v].point, ng.BND)
                     worst = max(worst, abs(float((self.u * n0)(mp))))
         return worst
-
-    def energy_density_2W(self):
-        """2W/G in its isochoric form J^(-2/3) tr C - 3 (as NeoHookeanCell.energy_density_2W)."""
-        import ngsolve as ng
-
-        return self._I1 * ng.IfPos(self._J, self._J, 1e-12) ** (-2.0 / 3.0) - 3
 
     def progress(self) -> dict:
         """Element-mean det F range and largest mean stress at element centres, for the job log."""
