@@ -93,7 +93,7 @@ def _wedge(drawn, fig, position, plotting) -> None:
     ax.set_box_aspect(hi - lo)
     ax.view_init(elev=25, azim=-105)
     ax.set_axis_off()
-    ax.set_title(rf"hexagonal wedge, $h_0 = {drawn['h0']:g}\,\ell_c$, $\alpha = {drawn['alpha']:g}$", fontsize=7)
+    ax.set_title(rf"hexagonal wedge, $h_0 = {drawn['h0']:g}\,\ell_c$, $\alpha = {drawn['alpha']:g}$", fontsize=7, x=0.6)
     sm = style.plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, label=r"$2W/G$", shrink=0.6, aspect=20, pad=0.0)
 
@@ -107,5 +107,5 @@ def plot(data: FigureData, plotting: dict):
     _wedge(data.drawn, fig, position, plotting)
     style.panel_label(axes[0], "A")
     style.panel_label(axes[1], "B")
-    fig.axes[2].text2D(0.0, 1.0, "C", transform=fig.axes[2].transAxes, fontweight="bold", fontsize=9)
+    fig.axes[2].text2D(-0.12, 1.0, "C", transform=fig.axes[2].transAxes, fontweight="bold", fontsize=9)
     return fig
