@@ -68,7 +68,6 @@ class WedgeCell(SaddlePointNewton):
         force += v[2] * ng.dx
         force.Assemble()
         super().__init__(form, gf, load, force, newton, condense=False)
-        self.element = "taylor_hood"
         self.reference_volume = ng.Integrate(ng.CF(1.0) * ng.dx, mesh)
         Fg = ng.Id(3) + ng.Grad(self.u)
         self._J = ng.Det(Fg)
@@ -76,8 +75,6 @@ class WedgeCell(SaddlePointNewton):
         self._points = {name: mesh(*getattr(wedge, name)) for name in ("tip", "edge", "corner")}
         self._points.update(foot_0=mesh(*wedge.foot(0.0)), foot_30=mesh(*wedge.foot(30.0)))
         self.tip_vector = self._point_functional(wedge.tip)
-
-    element_description = "Taylor-Hood P2/P1"
 
     # -- load: alpha = rho g_eff h0 / G (Eq. 1) as the body force alpha l_c / h0, as the axisymmetric cell
 
@@ -128,9 +125,6 @@ class WedgeCell(SaddlePointNewton):
 
     def edge_displacement(self) -> float:
         return float(self.displacement_at("edge")[2])
-
-    def corner_displacement(self) -> float:
-        return float(self.displacement_at("corner")[2])
 
     def stretch(self) -> float:
         """lambda = h / h0, h the tip height above the film surface at the edge midpoint (r = a)."""
