@@ -1,6 +1,7 @@
 # rtgel: elastic amplification of the Rayleigh-Taylor instability in solidifying melts.
 # `snakemake figures` (the default target) renders every figure from scratch, with the table of
-# fitted numbers; `snakemake all` adds the instability table and the archive of the run's datasets.
+# fitted numbers; `snakemake all` adds the instability table, the archive of the run's datasets and
+# the 3D check of the axisymmetric cell (figure axisymmetry_check).
 
 import sys
 
@@ -20,6 +21,7 @@ validate(config, "workflow/schemas/config.schema.yaml")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/shapes.smk"
 include: "workflow/rules/fem.smk"
+include: "workflow/rules/fem3d.smk"
 include: "workflow/rules/fit.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/archive.smk"
@@ -43,3 +45,4 @@ rule all:
         rules.figures.input,
         rules.instability.output,
         rules.archive.output,
+        rules.figure_axisymmetry_check.output,
