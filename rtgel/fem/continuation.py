@@ -73,7 +73,10 @@ class ContinuationSettings:
     #: past a load maximum, give up once the load has fallen this far below it (the branch
     #: descends instead of rising again: no larger alpha on the quasi-static path)
     max_descent: float = 1.0
-    #: validity and stability tracking (rtgel.fem.validity, docs/physics.md#range-of-validity):
+    #: validity and stability tracking (rtgel.fem.validity, docs/physics.md#range-of-validity); off,
+    #: and always for problems without its observables (the 3D wedge of rtgel.fem3d), every
+    #: converged point is valid and the verdict knows only limit_point, reached and solver_failure
+    track_validity: bool = True
     #: a point is valid where every sampled det F lies in [1 / j_factor, j_factor]
     j_factor: float = 2.0
     #: stop at the first point that is not valid (beyond it the mesh no longer resolves the strain,

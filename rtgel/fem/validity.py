@@ -45,6 +45,8 @@ class Tracker:
     def __init__(self, problem, settings):
         self.problem = problem
         self.settings = settings
+        #: a problem without the validity observables (the 3D wedge of rtgel.fem3d) is not tracked
+        self.enabled = settings.track_validity and hasattr(problem, "validity")
         self.n_recorded = 0
         self.last_stable = None  # (alpha, state) of the last point checked stable
         self.unstable = None  # (alpha, state) of the first point checked unstable
@@ -58,6 +60,9 @@ class Tracker:
 
     def _point(self, p) -> None:
         s, pb = self.settings, self.problem
+        if not self.enabled:
+            p.valid = True
+            return
         for key, value in pb.validity().items():
             setattr(p, key, value)
         p.valid = bool(1.0 / s.j_factor <= p.J_min and p.J_max <= s.j_factor)
@@ -95,6 +100,10 @@ class Tracker:
 
     def _finish(self, curve, solved, all_solved, stopped_at_limit, solver_gave_up) -> None:
         s, pb = self.settings, self.problem
+        if not self.enabled:
+            curve.alpha_valid_max = valid_reach(solved)
+            curve.stop_reason, curve.alpha_stop = classify(curve, solved, all_solved, stopped_at_limit)
+            return
         if self.unstable is None and solved and pb.constrained_negative_eigenvalues(s.stability_penalty) > 0:
             self.unstable = (pb.alpha, pb.state())
         alphas = np.array([p.alpha for p in solved])

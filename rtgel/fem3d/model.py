@@ -42,7 +42,8 @@ class WedgeCell(SaddlePointNewton):
     """The discrete saddle-point problem of the wedge, with its state (u, p) and load alpha.
 
     The interface of rtgel.fem.neohooke.NeoHookeanCell that rtgel.fem.continuation uses: set_alpha,
-    body_force, stretch, tip and edge displacements, volume_change, progress, the tip functional.
+    body_force, stretch, tip and edge displacements, volume_change, the tip functional (it has no
+    validity observables, so the continuation does not track them).
     """
 
     def __init__(self, wedge, newton: NewtonSettings | None = None, penalty: float = PENALTY):
@@ -150,44 +151,3 @@ class WedgeCell(SaddlePointNewton):
                     mp = mesh(*mesh[v].point, ng.BND)
                     worst = max(worst, abs(float((self.u * n0)(mp))))
         return worst
-
-    def progress(self) -> dict:
-        """Element-mean det F range and largest mean stress at element centres, for the job log."""
-        import ngsolve as ng
-
-        mesh = self.cell.mesh
-        if getattr(self, "_centres", None) is None:
-            self._centres = mesh.MapToAllElements(ng.IntegrationRule(points=[(0.25, 0.25, 0.25)], weights=[1 / 6]), ng.VOL)
-            self._element_volume = np.asarray(ng.Integrate(ng.CF(1.0) * ng.dx, mesh, element_wise=True))
-        j_mean = np.asarray(ng.Integrate(self._J * ng.dx, mesh, element_wise=True)) / self._element_volume
-        sigma_m = np.asarray((self._I1 / (3 * self._J) - self.p)(self._centres)).ravel()
-        return dict(J_mean_min=float(j_mean.min()), J_mean_max=float(j_mean.max()), sigma_m_max=float(sigma_m.max()))
-
-    def excess_negative_eigenvalues(self, penalty: float = 1e4) -> int:
-        """Negative eigenvalues of the tangent on the constraint: 0 on a stable equilibrium.
-
-        Finsler's lemma as in rtgel.fem.neohooke.NeoHookeanCell.constrained_negative_eigenvalues
-        (docs/physics.md#tangent-inertia), on this form's own tangent (walls' penalty included) with
-        the diagonal of the unweighted pressure mass matrix: a sparse LU instead of the dense count
-        of rtgel.fem.newton, which a 3D tangent would not fit in memory for.
-        """
-        import ngsolve as ng
-        import scipy.sparse as sp
-        import scipy.sparse.linalg as spl
-
-        from rtgel.fem.neohooke import _csr
-
-        (_, p), (_, q) = self.fes.TnT()
-        mass = ng.BilinearForm(self.fes)
-        mass += p * q * ng.dx
-        mass.Assemble()
-        nu = self.fes.components[0].ndof
-        u_dofs, p_dofs = np.flatnonzero(self._free_mask[:nu]), nu + np.flatnonzero(self._free_mask[nu:])
-        self.form.AssembleLinearization(self.gf.vec)
-        self._stale = True  # the matrix changed under the factorisation: refresh it next time
-        K = _csr(self.form.mat)
-        A, B = K[u_dofs][:, u_dofs], K[p_dofs][:, u_dofs]
-        S = A + penalty * (B.T @ sp.diags(1.0 / _csr(mass.mat).diagonal()[p_dofs]) @ B)
-        lu = spl.splu((0.5 * (S + S.T)).tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                      options=dict(SymmetricMode=True))
-        return int(np.sum(lu.U.diagonal() < 0))

@@ -215,6 +215,7 @@ properties:
           max_steps: {type: integer, minimum: 1}
           control: {enum: [tip, work]}
           max_descent: {$ref: "#/$defs/positive"}
+          track_validity: {type: boolean}
           j_factor: {type: number, exclusiveMinimum: 1, description: "valid points: every sampled det F in [1/j_factor, j_factor]"}
           stop_at_invalid: {type: boolean}
           cavitation_stress: {$ref: "#/$defs/positive"}
