@@ -23,4 +23,7 @@ set-resources:
   fem:                    # one job per drop shape: 4-10 CPU s and 395 MB at the default mesh;
     runtime: 30           # time and memory grow about in proportion to the dofs (finer fem.mesh)
     mem_mb: 1000
+  fem3d_axisymmetry:      # the 3D check (snakemake all): ~9 CPU min at the default 3D mesh (28-35k dofs),
+    runtime: 60           # UMFPACK's fill-in grows about as dofs^2.5 (docs/physics.md#the-hexagonal-cell-in-3d)
+    mem_mb: 4000
 # cpus_per_task of fem follows its threads: (config fem.threads, 1 by default: 2 threads did not help).
