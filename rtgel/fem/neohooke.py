@@ -171,10 +171,12 @@ class NeoHookeanCell(SaddlePointNewton):
 
         mesh = self.cell.mesh
         mp = mesh(*point)
+        axial = len(point) - 1  # u_z is the last component, in the (r, z) plane as in 3D (rtgel.fem3d)
         e = self.gf.vec.CreateVector()
         e[:] = 0.0
         # The point is a mesh vertex: only the dofs of elements around it can be nonzero there.
-        vnr = int(np.argmin([np.hypot(v.point[0] - point[0], v.point[1] - point[1]) for v in mesh.vertices]))
+        vertices = np.array([v.point for v in mesh.vertices])
+        vnr = int(np.argmin(np.linalg.norm(vertices - np.asarray(point), axis=1)))
         probe = ng.GridFunction(self.fes)
         dofs = set()
         for el in mesh[ng.NodeId(ng.VERTEX, vnr)].elements:
@@ -184,7 +186,7 @@ class NeoHookeanCell(SaddlePointNewton):
                 continue
             probe.vec[:] = 0.0
             probe.vec[d] = 1.0
-            val = probe.components[0](mp)[1]
+            val = probe.components[0](mp)[axial]
             if abs(val) > 1e-14:
                 e[d] = val
         return e

@@ -92,27 +92,8 @@ class WedgeCell(SaddlePointNewton):
             raise ValueError("the wedge offers tip control only")
         return self.tip_vector
 
-    def _point_functional(self, point):
-        """The vector e with e . vec = u_z(point) at a mesh vertex (unit dofs of the elements around it)."""
-        import ngsolve as ng
-
-        mesh = self.cell.mesh
-        mp = mesh(*point)
-        pts = np.array([v.point for v in mesh.vertices])
-        vnr = int(np.argmin(np.linalg.norm(pts - np.asarray(point), axis=1)))
-        e = self.gf.vec.CreateVector()
-        e[:] = 0.0
-        probe = ng.GridFunction(self.fes)
-        dofs = set()
-        for el in mesh[ng.NodeId(ng.VERTEX, vnr)].elements:
-            dofs.update(self.fes.GetDofNrs(ng.ElementId(ng.VOL, el.nr)))
-        for d in sorted(d for d in dofs if d >= 0):
-            probe.vec[:] = 0.0
-            probe.vec[d] = 1.0
-            val = probe.components[0](mp)[2]
-            if abs(val) > 1e-14:
-                e[d] = val
-        return e
+    #: u_z at a mesh vertex as a functional of the state (the axial component is the last one)
+    _point_functional = NeoHookeanCell._point_functional
 
     # -- observables -------------------------------------------------------------------------------
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import xarray as xr
-from matplotlib import colors
 
 from .. import model
 from . import common, style
@@ -116,9 +115,8 @@ def plot(data: FigureData, plotting: dict):
     """One axes: the FEM curves, Eq. 3 and its expansion, the measured drops, the seed-drop inset."""
     t, drawn = data.table, data.drawn
     fig, ax = style.figure(plotting, aspect=0.8)
-    cmap = style.plt.get_cmap(plotting["colormap"])
     h0 = pd.unique(t.h0_over_lc)
-    norm = colors.Normalize(vmin=0.0, vmax=float(h0.max()))
+    cmap, norm = style.h0_colours(plotting, h0.max())
     for h in h0:
         rows = (t.h0_over_lc == h).values
         alpha, lam = t.alpha.values[rows], t.stretch.values[rows]
@@ -149,8 +147,7 @@ def plot(data: FigureData, plotting: dict):
     _draw_drop_fits(ax, drawn.get("drop_fits", ()), cmap, norm)
     ax.plot([], [], color=cmap(norm(float(h0[len(h0) // 2]))), lw=1.0, label="FEM")
     ax.legend(loc="upper left", frameon=False)
-    sm = style.plt.cm.ScalarMappable(norm=norm, cmap=cmap)
-    fig.colorbar(sm, ax=ax, label=r"$h_0/\ell_c$")
+    style.h0_colorbar(fig, ax, cmap, norm)
     if drawn["shapes"] is not None:
         w = float(plotting.get("inset_width", 0.42))
         inset = ax.inset_axes([0.98 - w, 0.04, w, 0.55 * w])

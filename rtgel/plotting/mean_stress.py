@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import xarray as xr
-from matplotlib import colors
 
 from . import style
 from .common import FigureData
@@ -36,9 +35,8 @@ def plot(data: FigureData, plotting: dict):
     """One axes, sigma_m over alpha: a line per drop coloured by h0/l_c, the 5G/2 line, alpha = 8."""
     t, drawn = data.table, data.drawn
     fig, ax = style.figure(plotting, aspect=0.75)
-    cmap = style.plt.get_cmap(plotting["colormap"])
     h0 = pd.unique(t.h0_over_lc)
-    norm = colors.Normalize(vmin=0.0, vmax=float(h0.max()))
+    cmap, norm = style.h0_colours(plotting, h0.max())
     for h in h0:
         d = t[(t.h0_over_lc == h) & (t.status == 0)]
         c = cmap(norm(h))
@@ -62,5 +60,5 @@ def plot(data: FigureData, plotting: dict):
     ax.plot([], [], color="0.3", lw=1.0, label="FEM, valid")
     ax.plot([], [], color="0.3", lw=0.6, ls="--", label="FEM, not valid")
     ax.legend(loc="upper left", frameon=False)
-    fig.colorbar(style.plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label=r"$h_0/\ell_c$")
+    style.h0_colorbar(fig, ax, cmap, norm)
     return fig

@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import xarray as xr
-from matplotlib import colors
 
 from . import style
 from .common import FigureData
@@ -45,8 +44,7 @@ def figure_data(shapes: xr.Dataset, plotting: dict) -> FigureData:
 def plot(data: FigureData, plotting: dict):
     """Figure of the stable drop family, with a colour bar of h0/l_c and a scale bar of l_c."""
     fig, ax = style.figure(plotting, aspect=0.5)
-    cmap = style.plt.get_cmap(plotting["colormap"])
-    norm = colors.Normalize(vmin=0.0, vmax=float(data.table.h0_over_lc.max()))
+    cmap, norm = style.h0_colours(plotting, data.table.h0_over_lc.max())
     draw_family(ax, data.table, cmap, norm)
     ax.set_xlabel(r"$r/\ell_c$")
     ax.set_ylabel(r"$z/\ell_c$ (height above film)")
@@ -55,6 +53,5 @@ def plot(data: FigureData, plotting: dict):
     if limit is not None:
         title += rf", limit $h_0 = {limit:.3f}\,\ell_c$"
     ax.set_title(title)
-    sm = style.plt.cm.ScalarMappable(norm=norm, cmap=cmap)
-    fig.colorbar(sm, ax=ax, label=r"$h_0/\ell_c$", shrink=0.8)
+    style.h0_colorbar(fig, ax, cmap, norm, shrink=0.8)
     return fig

@@ -57,6 +57,18 @@ def save(fig, pdf_path, png_path, dpi: int, table=None, table_path=None) -> None
     plt.close(fig)
 
 
+def h0_colours(plotting: dict, h0_max: float):
+    """(colormap, norm) of the figures coloured by the drop height h0/l_c, from 0 to h0_max."""
+    from matplotlib import colors
+
+    return plt.get_cmap(plotting["colormap"]), colors.Normalize(vmin=0.0, vmax=float(h0_max))
+
+
+def h0_colorbar(fig, ax, cmap, norm, **kwargs) -> None:
+    """The colour bar of h0/l_c beside `ax`."""
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label=r"$h_0/\ell_c$", **kwargs)
+
+
 def panel_label(ax, letter: str) -> None:
     """The panel's letter (A, B, ...) in bold at its top-left corner, outside the axes."""
     ax.text(-0.02, 1.02, letter, transform=ax.transAxes, ha="right", va="bottom", fontweight="bold", fontsize=9)
