@@ -305,10 +305,10 @@ class NeoHookeanCell(SaddlePointNewton):
                       options=dict(SymmetricMode=True))
         return int(np.sum(lu.U.diagonal() < 0))
 
-    def lowest_constrained_mode(self, penalty: float = 1e4):
-        """(mu, mode_r, mode_z): the lowest eigenvalue of the tangent on the constraint against the
-        r-weighted displacement mass (in G / l_c^2), and its mode at the mesh vertices scaled to a
-        largest |component| of 1.
+    def lowest_constrained_eigenvalue(self, penalty: float = 1e4, with_mode: bool = False):
+        """mu, the lowest eigenvalue of the tangent on the constraint against the r-weighted
+        displacement mass (in G / l_c^2); with_mode: (mu, mode_r, mode_z), its mode at the mesh
+        vertices scaled to a largest |component| of 1.
 
         Against the mass the eigenvalue is a property of the continuum (the plain matrix's lowest
         eigenvalues belong to the smallest elements); it falls towards 0 where the equilibrium
@@ -325,7 +325,12 @@ class NeoHookeanCell(SaddlePointNewton):
             mass += u * v * ng.x * ng.dx
             mass.Assemble()
             self._u_mass = _csr(mass.mat)[self._u_dofs][:, self._u_dofs].tocsc()
-        values, vectors = spl.eigsh(S, M=self._u_mass, k=1, sigma=0.0, which="LM")
+        # a fixed start vector: ARPACK's default is random, which would make the result (at round-off)
+        # and the mode's sign depend on how many eigenproblems the process solved before
+        values, vectors = spl.eigsh(S, M=self._u_mass, k=1, sigma=0.0, which="LM", v0=np.ones(S.shape[0]))
+        if not with_mode:
+            return float(values[0])
+        # the vertex values are a point search per vertex: only for the mode that is kept
         mode = ng.GridFunction(self.fes)
         mode.vec[:] = 0.0
         mode.vec.FV().NumPy()[self._u_dofs] = vectors[:, 0]

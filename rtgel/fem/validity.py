@@ -145,7 +145,7 @@ class Tracker:
                 if ok:
                     v_hi, mode_state = pb.state()[0], pb.state()
         pb.restore(mode_state)
-        _, mode_r, mode_z = pb.lowest_constrained_mode(s.stability_penalty)
+        _, mode_r, mode_z = pb.lowest_constrained_eigenvalue(s.stability_penalty, with_mode=True)
         return 0.5 * (a_lo + a_hi), np.stack([mode_r, mode_z], axis=1)
 
     def approach_to_critical(self, curve) -> None:
@@ -159,19 +159,21 @@ class Tracker:
         """
         s, pb = self.settings, self.problem
         final = (pb.alpha, pb.state())
-        mu_final, mode_r, mode_z = pb.lowest_constrained_mode(s.stability_penalty)
+        mu_final = pb.lowest_constrained_eigenvalue(s.stability_penalty)
         pb.restore((0.0 * final[1][0], 0.0))
         pb.newton()  # the stress-free state: u = 0 with the pressure p = G that cancels tr b / 3
-        mu_reference, _, _ = pb.lowest_constrained_mode(s.stability_penalty)
+        mu_reference = pb.lowest_constrained_eigenvalue(s.stability_penalty)
         ratio = mu_final / mu_reference
         curve.critical_ratio = ratio
         if ratio < s.critical_ratio and self.last_stable is not None and self.last_stable[0] < final[0]:
             pb.restore(self.last_stable[1])
-            mu_before, _, _ = pb.lowest_constrained_mode(s.stability_penalty)
+            mu_before = pb.lowest_constrained_eigenvalue(s.stability_penalty)
             if mu_before > mu_final:
                 a0, a1 = self.last_stable[0], final[0]
                 curve.alpha_unstable = float(a1 + mu_final * (a1 - a0) / (mu_before - mu_final))
                 curve.alpha_unstable_method = "extrapolation of the lowest eigenvalue to 0"
+                pb.restore(final[1])
+                _, mode_r, mode_z = pb.lowest_constrained_eigenvalue(s.stability_penalty, with_mode=True)
                 curve.unstable_mode = np.stack([mode_r, mode_z], axis=1)
         pb.restore(final[1])
 
