@@ -51,6 +51,8 @@ def stretch(alpha, beta=PAPER_BETA):
     lambda = (b + g + b^2/g) / 3 with g^3 = b^3 + (3/2)(9 + sqrt(12 b^3 + 81)), b = beta alpha >= 0.
     All three terms are positive for b >= 0, so the form has no cancellation; for large b, g is
     evaluated as b (1 + r)^(1/3), r = (g^3 - b^3)/b^3, to keep b^3 from overflowing. Vectorised.
+    No load gives no stretch exactly: lambda(0) = 1 is returned as such, not through the cube root,
+    whose last bit depends on the processor and on numpy's code path (scalar or SIMD).
     """
     b = _nonnegative("beta * alpha", np.asarray(beta, dtype=float) * np.asarray(alpha, dtype=float))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -62,7 +64,7 @@ def stretch(alpha, beta=PAPER_BETA):
         r = 13.5 / bl**3 + 1.5 * np.sqrt(12.0 / bl**3 + 81.0 / bl**6)
         g_large = bl * np.cbrt(1.0 + r)
         g = np.where(small, g_small, g_large)
-        lam = (b + g + b**2 / g) / 3.0
+        lam = np.where(b == 0.0, 1.0, (b + g + b**2 / g) / 3.0)
     return lam[()] if lam.ndim == 0 else lam
 
 
@@ -105,7 +107,8 @@ def _largest_root_t3_minus_kt_minus_1(k):
         kt = np.where(one_root, 1.0, k)
         w = np.clip(0.5 * (3.0 / kt) ** 1.5, -1.0, 1.0)
         t_trig = 2.0 * np.sqrt(kt / 3.0) * np.cos(np.arccos(w) / 3.0)
-    return np.where(one_root, t_cardano, t_trig)
+    # k = 0 (no load) has the root t = 1 exactly; the cube root would give it only up to its last bit.
+    return np.where(k == 0.0, 1.0, np.where(one_root, t_cardano, t_trig))
 
 
 def drop_height(y, alpha_tilde, beta=PAPER_BETA):

@@ -28,9 +28,27 @@ def test_closed_form_is_accurate_at_huge_alpha_and_zero():
     b = np.array([1e3, 1e6, 1e10])
     lam = model.stretch(b, 1.0)
     np.testing.assert_allclose(lam, b + 1.0 / b**2, rtol=1e-14)
-    assert model.stretch(0.0) == 1.0
     with pytest.raises(ValueError):
         model.stretch(-1.0)
+
+
+@pytest.mark.parametrize("beta", [0.1, 0.29, 1.0])
+def test_no_load_gives_no_stretch_exactly(beta):
+    """Reference: Eq. 3 at alpha = 0, lambda^3 - 1 = 0, whose real root is 1 by construction (and the
+    inverse map of Eq. 4 at alpha~ = 0 is the identity). Exact equality is right here and only here: the
+    code returns the exact root instead of a cube root, whose last bit depends on the processor and on
+    numpy's code path (a scalar, a short or a long array take different kernels), so every shape is
+    checked."""
+    for shape in ((), (1,), (3,), (16,), (17,), (1000,)):
+        zero = np.zeros(shape)
+        assert np.all(model.stretch(zero, beta) == 1.0), shape
+        assert np.all(model.dstretch_dalpha(zero, beta) == beta / 3.0), shape
+        x = np.full(shape, 0.7)
+        assert np.all(model.hair_height(x, 0.0, beta) == x), shape
+        assert np.all(model.drop_height(x, 0.0, beta) == x), shape
+    mixed = np.array([0.0, 1.0, 0.0, 5.0])
+    assert model.stretch(mixed, beta)[[0, 2]].tolist() == [1.0, 1.0]
+    assert model.stretch(0.0, beta) == 1.0 and isinstance(model.stretch(0.0, beta), float)
 
 
 def test_energy_minimum_by_brute_force():

@@ -11,10 +11,15 @@ from conftest import load_config
 
 
 def test_default_cut_is_the_pendant_stability_limit():
-    """Reference: rtgel.pendant's volume maximum of the Young-Laplace family (the drops' stability limit)."""
+    """Reference: rtgel.pendant's volume maximum of the Young-Laplace family (the drops' stability limit).
+
+    Tolerance 1e-6 relative: the place of a maximum is known only to the square root of the error of the
+    function maximised, and h0 at the limit moves by up to 4e-7 with the ODE tolerance and by 1e-7 from
+    one processor to another (docs/physics.md#stability-limit). A wrong constant (another digit, another
+    shape model) is off by far more."""
     from rtgel import pendant
 
-    assert stats.DEFAULT_CUT == pytest.approx(pendant.stability_limit().h0, rel=1e-7)
+    assert stats.DEFAULT_CUT == pytest.approx(pendant.stability_limit().h0, rel=1e-6)
 
 
 def test_truncated_lognormal_matches_scipy():

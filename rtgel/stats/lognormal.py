@@ -23,8 +23,13 @@ import numpy as np
 from scipy import optimize, special
 from scipy import stats as sps
 
-#: The stability limit h0/l_c of the pendant drops (pendant.stability_limit().h0, checked in the tests);
-#: a constant here so that the statistics do not need to solve the Young-Laplace family on import.
+#: The stability limit h0/l_c of the pendant drops: pendant.stability_limit().h0 at the default ODE
+#: tolerance 1e-10, as computed once. A constant here so that the statistics do not solve the
+#: Young-Laplace family on import. It is good to about 5e-7 relative, not to its last digits: the
+#: limit is a volume maximum, where V is flat, so the place of the maximum is only as precise as the
+#: square root of the error in V. Recomputed, it moves by up to 4e-7 between ODE tolerances 1e-8 and
+#: 1e-12 and by 1e-7 from one processor to another (docs/physics.md#stability-limit); the tests
+#: check the constant against the computation to that accuracy.
 DEFAULT_CUT = 2.152814836373488
 
 #: The paper's initial distribution (Fig. 4A): mu, sigma of log(h0/l_c).
