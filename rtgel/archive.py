@@ -355,9 +355,13 @@ def _nc_dataset(data: bytes, name: str):
     import netCDF4
     import xarray as xr
 
+    from .datasets import stored_integers
+
     nc = netCDF4.Dataset(name, mode="r", memory=data)
-    with xr.open_dataset(xr.backends.NetCDF4DataStore(nc)) as ds:
-        return ds.load()
+    # as rtgel.datasets.read_dataset reads it: the stored values (an integer sentinel is a value, and its
+    # declaration as _FillValue is metadata), the variables a `coordinates` attribute names as variables
+    with xr.open_dataset(xr.backends.NetCDF4DataStore(nc), decode_coords=False) as ds:
+        return stored_integers(ds.load())
 
 
 def _load(name: str, data: bytes):

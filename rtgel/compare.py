@@ -3,8 +3,9 @@
 Each variable is compared on the coordinates both sides share (float coordinates rounded to 12
 significant digits, so grids built differently still meet); the report gives the largest absolute
 and relative differences against tolerances, as a Markdown report or a CSV table. Changes of a
-variable's metadata (units, long_name, comment, stored type: e.g. a length in "l_c" now in "1" with the
-scale in a comment) get a row of their own, marked "metadata differs": informational, so the verdict
+variable's metadata (units, long_name, comment, fill and flag values, the reason for missing values,
+its ancillary and auxiliary coordinate variables, stored type: e.g. a length in "l_c" now in "1" with
+the scale in a comment) get a row of their own, marked "metadata differs": informational, so the verdict
 and the exit code still say whether the values agree.
 """
 
@@ -107,8 +108,9 @@ class Row:
 #: Statuses reported but not counted as a difference: the values are compared by the other rows.
 INFORMATIONAL = ("metadata differs",)
 
-#: Variable attributes whose changes are reported.
-METADATA_ATTRS = ("units", "long_name", "comment")
+#: Variable attributes whose changes are reported (what a value means, how it is marked missing, where it lies).
+METADATA_ATTRS = ("units", "long_name", "comment", "_FillValue", "flag_values", "flag_meanings", "missing_reason",
+                  "ancillary_variables", "coordinates")
 
 FIELDS = ("dataset", "variable", "status", "compared", "max_abs", "max_rel", "at", "rtol", "atol", "note")
 
@@ -207,12 +209,20 @@ def _where(da, flat_index: int) -> str:
     return ", ".join(parts)
 
 
+def _same_attr(x, y) -> bool:
+    """Two attribute values are the same (arrays such as flag_values element by element, in value and type)."""
+    if x is None or y is None or isinstance(x, str) or isinstance(y, str):
+        return x is y or (type(x) is type(y) and x == y)
+    x, y = np.asarray(x), np.asarray(y)
+    return x.dtype == y.dtype and x.shape == y.shape and bool(np.all((x == y) | (x != x) & (y != y)))
+
+
 def compare_metadata(dataset: str, name: str, a, b) -> Row | None:
     """A "metadata differs" row if units, long_name, comment or the stored type of a variable changed."""
     changes = [
         f"{attr}: {a.attrs.get(attr, '(none)')!r} -> {b.attrs.get(attr, '(none)')!r}"
         for attr in METADATA_ATTRS
-        if a.attrs.get(attr) != b.attrs.get(attr)
+        if not _same_attr(a.attrs.get(attr), b.attrs.get(attr))
     ]
     if a.dtype != b.dtype:
         changes.append(f"dtype: {a.dtype} -> {b.dtype}")

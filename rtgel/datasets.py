@@ -7,7 +7,14 @@ on every variable and coordinate; the builder gives a global `title`; the writer
 (the rule and the command that remakes the file), `source`, `references` (the paper), the generating
 rule, a hash of the parameters it was given and the versions of the packages involved. No timestamps
 anywhere, so identical inputs give identical files. Integers are stored as the 32-bit (or smaller)
-types CF-1.8 allows, coordinates without `_FillValue`. Files are written atomically: to a temporary
+types CF-1.8 allows, integer attributes as int32, coordinates without `_FillValue`, and text as
+character arrays (dimension `<name>_strlen`, UTF-8), so that every file converts to the classic
+model (`nccopy -k classic`) and the NCAS checker (`cfchecks`, which takes no variable-length strings)
+reads it. An integer array padded or marked with a sentinel declares it as `_FillValue` (other
+clients mask it); `read_dataset` gives the stored integers back, sentinel included, so that rtgel's
+own readers keep integer arrays. A NaN that stands for "no result" says why: through
+`ancillary_variables` (a status flag with `flag_meanings`) or in words in the attribute
+`missing_reason` (MISSING_REASON). Files are written atomically: to a temporary
 name in the same folder, then renamed, so an interrupted job never leaves a file that looks complete;
 the temporary is removed on any error, and created with the permissions the umask gives.
 """
@@ -188,10 +195,52 @@ class _AtomicPaths:
 CF_INTEGERS = (np.dtype(np.int8), np.dtype(np.int16), np.dtype(np.int32))
 CF_INTEGER = np.dtype(np.int32)
 
+#: The attribute that says in words why a variable holds NaN where it has no result.
+MISSING_REASON = "missing_reason"
+
+#: Attributes whose values CF requires in the type of their variable (flag values, fill, ranges).
+TYPED_ATTRS = ("flag_values", "flag_masks", "valid_min", "valid_max", "valid_range", "missing_value", "_FillValue")
+
+
+def _int32(value):
+    """An integer attribute as int32 (CF-1.8 has no 64-bit type; xarray writes Python ints as int64); one
+    beyond int32 as a double where that holds it exactly (below 2^53), else as its decimal text."""
+    info = np.iinfo(CF_INTEGER)
+    arr = np.asarray(value)
+    if arr.size and (arr.min() < info.min or arr.max() > info.max):
+        if np.all(np.abs(arr.astype(object)) < 2**53):
+            return arr.astype(np.float64) if arr.ndim else np.float64(arr)
+        return " ".join(str(int(v)) for v in arr.ravel())
+    return arr.astype(CF_INTEGER) if arr.ndim else CF_INTEGER.type(arr)
+
+
+def _cf_attrs(attrs: dict, dtype=None) -> dict:
+    """Attributes as CF-1.8 types: integers as int32 (booleans as int8), and the typed attributes of a
+    variable (TYPED_ATTRS) in the variable's own stored type."""
+    out = {}
+    for key, value in attrs.items():
+        arr = np.asarray(value) if isinstance(value, (int, np.integer, np.ndarray, list, tuple)) else None
+        if dtype is not None and key in TYPED_ATTRS and arr is not None:
+            value = arr.astype(dtype) if arr.ndim else dtype.type(arr)
+        elif isinstance(value, (bool, np.bool_)):
+            value = np.int8(value)
+        elif arr is not None and arr.dtype.kind in "iu":
+            value = _int32(arr)
+        out[key] = value
+    return out
+
+
+def _stored_dtype(var) -> np.dtype:
+    """The type a variable is stored as: an integer wider than CF allows becomes int32."""
+    if np.issubdtype(var.dtype, np.integer) and var.dtype not in CF_INTEGERS:
+        return CF_INTEGER
+    return var.dtype
+
 
 def cf_encoding(ds: xr.Dataset) -> dict[str, dict]:
     """NetCDF encoding that keeps the values and meets CF-1.8: 64-bit and unsigned integers stored as
-    int32 (ValueError if a value does not fit), no `_FillValue` on coordinate variables (CF 2.5.1)."""
+    int32 (ValueError if a value does not fit), text as UTF-8 character arrays along `<name>_strlen`,
+    no `_FillValue` on coordinate variables (CF 2.5.1)."""
     encoding = {}
     info = np.iinfo(CF_INTEGER)
     for name, var in ds.variables.items():
@@ -200,11 +249,22 @@ def cf_encoding(ds: xr.Dataset) -> dict[str, dict]:
             if var.size and (var.values.min() < info.min or var.values.max() > info.max):
                 raise ValueError(f"{name}: integer values beyond int32, which CF-1.8 does not allow wider")
             enc["dtype"] = CF_INTEGER
+        if var.dtype.kind in "OUS":
+            enc["dtype"], enc["char_dim_name"] = "S1", f"{name}_strlen"
         if name in ds.dims:
             enc["_FillValue"] = None
         if enc:
             encoding[name] = enc
     return encoding
+
+
+def cf_typed(ds: xr.Dataset) -> xr.Dataset:
+    """A copy of `ds` whose global and variable attributes have CF-1.8 types (see _cf_attrs)."""
+    ds = ds.copy()
+    ds.attrs = _cf_attrs(ds.attrs)
+    for var in ds.variables.values():
+        var.attrs = _cf_attrs(var.attrs, _stored_dtype(var))
+    return ds
 
 
 def write_dataset(ds: xr.Dataset, path, rule: str, params=None) -> None:
@@ -213,13 +273,31 @@ def write_dataset(ds: xr.Dataset, path, rule: str, params=None) -> None:
     The builder's `source` attribute (what computed the numbers, e.g. the FEM) follows "rtgel <version>: ".
     """
     check_metadata(ds)
-    ds = ds.copy()
+    ds = cf_typed(ds)
     ds.attrs.update(provenance_attrs(rule, params, path, ds.attrs.get("source")))
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=cf_encoding(ds))
 
 
+def stored_integers(ds: xr.Dataset) -> xr.Dataset:
+    """Integer variables that xarray masked to float through their `_FillValue`, back as the stored
+    integers (sentinel included) with `_FillValue` among their attributes, where a builder puts it, so
+    that a dataset made from them declares it again."""
+    for name, var in list(ds.variables.items()):
+        dtype, fill = var.encoding.get("dtype"), var.encoding.get("_FillValue")
+        if dtype is not None and np.issubdtype(dtype, np.integer) and fill is not None and var.dtype.kind == "f":
+            restored = var.fillna(fill).astype(dtype)
+            restored.attrs = {**var.attrs, "_FillValue": fill}
+            restored.encoding = {k: v for k, v in var.encoding.items() if k != "_FillValue"}
+            ds[name] = restored
+    return ds
+
+
 def read_dataset(path) -> xr.Dataset:
-    """Open a NetCDF dataset fully into memory (so the file is closed again at once)."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
+    """Open a NetCDF dataset fully into memory (so the file is closed again at once).
+
+    Integer arrays come back as stored, their fill value included (stored_integers), and a variable's
+    `coordinates` attribute stays an attribute (the variables it names stay data variables).
+    """
+    with xr.open_dataset(path, engine="netcdf4", decode_coords=False) as ds:
+        return stored_integers(ds.load())

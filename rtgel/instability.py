@@ -90,7 +90,8 @@ def omega1_sweep(melts, radii_m, omega1_rpm, viscosity_Pa_s, thickness_m):
             "growth_time": (dims, tau, {"units": "s", "long_name": "growth time 12 eta l_c^4 / (gamma delta0^3)"}),
         },
         coords={
-            "melt": ("melt", names, {"units": "1", "long_name": "melt"}),
+            # CF 1.8 section 6.1.1: labels are an auxiliary coordinate; a coordinate variable is numeric
+            "melt_name": ("melt", names, {"units": "1", "long_name": "melt"}),
             "R": ("R", radii, {"units": "m", "long_name": "cylinder radius"}),
             "omega1": ("omega1", omega1, {"units": "rpm", "long_name": "rotation speed of the instability step"}),
         },

@@ -89,8 +89,8 @@ def test_fig4_histograms_and_curves_are_the_fit_datasets(rendered):
     a = fig[(fig.panel == "A") & (fig.curve == "lognormal")]
     mu, sigma, cut = float(ini.mu), float(ini.sigma), float(ini.attrs["cut_h0_over_lc"])
     ref = sps.lognorm(s=sigma, scale=np.exp(mu))
-    expect = np.where(a.x <= cut, ref.pdf(a.x) / ref.cdf(cut), 0.0)
-    assert np.allclose(a.y, expect, rtol=1e-6, atol=1e-9)
+    expect = np.where(a.height_over_lc <= cut, ref.pdf(a.height_over_lc) / ref.cdf(cut), 0.0)
+    assert np.allclose(a.pdf_of_height_over_lc, expect, rtol=1e-6, atol=1e-9)
     for letter, name in zip("BCD", cfg["synthetic"]["patterns"]):
         ds = read_dataset(tmp / f"results/fits/G_synthetic_{name}.nc")
         t = fig[fig.panel == letter]
@@ -98,9 +98,9 @@ def test_fig4_histograms_and_curves_are_the_fit_datasets(rendered):
         hist = t[t.curve == "histogram"]
         y = ds.h_over_lc.values
         dens, edges = np.histogram(y, bins=np.linspace(0, 1.02 * y.max(), cfg["plotting"]["hairs"]["bins"] + 1), density=True)
-        assert np.allclose(hist.y, dens) and np.allclose(hist.x, 0.5 * (edges[1:] + edges[:-1]))
+        assert np.allclose(hist.pdf_of_height_over_lc, dens) and np.allclose(hist.height_over_lc, 0.5 * (edges[1:] + edges[:-1]))
         model = t[t.curve == "model"]
-        assert np.allclose(model.x, ds.y_over_lc) and np.allclose(model.y, ds.pdf_eq3, equal_nan=True)
+        assert np.allclose(model.height_over_lc, ds.y_over_lc) and np.allclose(model.pdf_of_height_over_lc, ds.pdf_eq3, equal_nan=True)
 
 
 def test_fig4f_starts_from_the_initial_distribution(rendered):
@@ -112,7 +112,7 @@ def test_fig4f_starts_from_the_initial_distribution(rendered):
     zero = fig[fig.alpha_tilde == 0.0]
     ref = sps.lognorm(s=float(ini.sigma), scale=np.exp(float(ini.mu)))
     cut = float(ini.attrs["cut_h0_over_lc"])
-    assert np.allclose(zero.pdf, np.where(zero.h_over_lc <= cut, ref.pdf(zero.h_over_lc) / ref.cdf(cut), 0.0), rtol=1e-6, atol=1e-9)
+    assert np.allclose(zero.pdf_of_h_over_lc, np.where(zero.h_over_lc <= cut, ref.pdf(zero.h_over_lc) / ref.cdf(cut), 0.0), rtol=1e-6, atol=1e-9)
     beta = read_dataset(tmp / "results/fits/beta.nc")
     assert np.allclose(fig.beta, float(beta.beta_shapes_ref))  # config: fit.beta_source = shapes
 
@@ -161,7 +161,7 @@ def test_fig2c_heights_are_the_fem_stretch_at_each_speed(rendered):
         assert np.allclose(t.alpha.values[1:], exp["rho_kg_per_m3"] * g * h0 * lc / fcfg["G_Pa"])
         assert t.h_mm.iloc[0] == pytest.approx(h0 * lc * 1e3) and np.all(np.diff(t.h_mm) > 0)
     b = fig[fig.panel == "B"]
-    assert list(b.omega_rpm) == fcfg["omega_steps_rpm"] and np.all(np.diff(b.max_two_w) > 0)
+    assert list(b.omega_rpm) == fcfg["omega_steps_rpm"] and np.all(np.diff(b.max_two_w_over_G) > 0)
 
 
 def test_fem_vs_model_curves_are_the_two_fits(rendered):
@@ -170,7 +170,7 @@ def test_fem_vs_model_curves_are_the_two_fits(rendered):
     ds = read_dataset(tmp / f"results/fits/G_{cfg['plotting']['fem_vs_model']['dataset']}.nc")
     for key in ("eq3", "fem"):
         t = fig[fig.curve == f"model_{key}"]
-        assert np.allclose(t.y, ds[f"pdf_{key}"], equal_nan=True)
+        assert np.allclose(t.pdf_of_h_over_lc, ds[f"pdf_{key}"], equal_nan=True)
 
 
 def test_a_plotting_change_reruns_only_that_figure(rendered):
@@ -201,8 +201,8 @@ def test_plot_draws_the_figure_data_the_rule_wrote(rendered, tmp_path):
         write_table(data.table, tmp_path / f"{name}.csv")
         assert (tmp_path / f"{name}.csv").read_bytes() == (tmp / f"results/figures/{name}.csv").read_bytes(), name
     lines = evolution.plot(ev, ev_plotting).axes[0].get_lines()
-    curves = [d.pdf.values for _, d in ev.table.groupby("alpha_tilde", sort=True)]
+    curves = [d.pdf_of_h_over_lc.values for _, d in ev.table.groupby("alpha_tilde", sort=True)]
     assert len(lines) == len(curves) and all(np.array_equal(ln.get_ydata(), y, equal_nan=True) for ln, y in zip(lines, curves))
     model = hr.table[(hr.table.panel == "B") & (hr.table.curve == "model")]
     solid = [ln for ln in hairs.plot(hr, hr_plotting).axes[1].get_lines() if ln.get_linestyle() == "-"]
-    assert len(solid) == 1 and np.array_equal(solid[0].get_ydata(), model.y.values, equal_nan=True)
+    assert len(solid) == 1 and np.array_equal(solid[0].get_ydata(), model.pdf_of_height_over_lc.values, equal_nan=True)

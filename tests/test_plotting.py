@@ -73,7 +73,7 @@ def test_shape_family_draws_the_profiles(shapes):
     fig = shape_family.plot(data, plotting_of("shape_family"))
     assert len(lines_of(fig)) >= shapes.sizes["h0_over_lc"]
     for h in shapes.h0_over_lc.values:
-        assert np.isclose(np.nanmax(data.table[np.isclose(data.table["h0_over_lc"], h)]["z"]), h)
+        assert np.isclose(np.nanmax(data.table[np.isclose(data.table["h0_over_lc"], h)]["z_over_lc"]), h)
     style.plt.close(fig)
 
 
@@ -84,8 +84,8 @@ def test_instability_table_is_the_formula():
     data = instability_figure.figure_data(sweep, plotting_of("instability"))
     row = data.table.iloc[0]
     melt = melts[row["melt"]]
-    lc = math.sqrt(melt["gamma_N_per_m"] / (melt["rho_kg_per_m3"] * row["R"] * (row["omega1"] * 2 * math.pi / 60) ** 2))
-    assert row["wavelength"] == pytest.approx(2 * math.pi * math.sqrt(2) * lc, rel=1e-12)
+    lc = math.sqrt(melt["gamma_N_per_m"] / (melt["rho_kg_per_m3"] * row["R_m"] * (row["omega1_rpm"] * 2 * math.pi / 60) ** 2))
+    assert row["wavelength_m"] == pytest.approx(2 * math.pi * math.sqrt(2) * lc, rel=1e-12)
     fig = instability_figure.plot(data, plotting_of("instability"))
     assert len(lines_of(fig)) >= len(CFG["cylinders_R_m"])
     style.plt.close(fig)
@@ -128,7 +128,7 @@ def test_mean_stress_draws_the_dataset_and_the_cavitation_limit(fem):
     data = mean_stress.figure_data(fem, plotting_of("mean_stress"))
     t = data.table
     for h in fem.h0_over_lc.values:
-        got = t[np.isclose(t["h0_over_lc"], h)].sort_values("alpha")["sigma_m_max"].values
+        got = t[np.isclose(t["h0_over_lc"], h)].sort_values("alpha")["sigma_m_max_over_G"].values
         assert np.allclose(got, fem.sigma_m_max.sel(h0_over_lc=h).values, equal_nan=True)
     fig = mean_stress.plot(data, plotting_of("mean_stress"))
     horizontal = [line for line in lines_of(fig) if len(set(np.asarray(line.get_ydata(), float))) == 1]
@@ -163,7 +163,7 @@ def test_hairs_evolution_and_fem_vs_model_from_fits(fit_sets):
     first = data.table[data.table["alpha_tilde"] == data.table["alpha_tilde"].min()]
     ln = stats.TruncatedLogNormal(float(initial["mu"]), float(initial["sigma"]), cut=stored_cut(initial))
     assert float(first["alpha_tilde"].iloc[0]) == 0.0
-    assert np.allclose(first["pdf"], ln.pdf(first["h_over_lc"]), rtol=1e-6, atol=1e-12)
+    assert np.allclose(first["pdf_of_h_over_lc"], ln.pdf(first["h_over_lc"]), rtol=1e-6, atol=1e-12)
     style.plt.close(evolution.plot(data, plotting_of("evolution")))
     data = fem_vs_model.figure_data(hair_ds, plotting_of("fem_vs_model"))
     assert len(data.table) > 0

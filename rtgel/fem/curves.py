@@ -137,7 +137,48 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
         "continuation_failed_steps": curve.failed_steps,
         "continuation_tip_steps": curve.tip_steps,
     }
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+    return declare_missing(xr.Dataset(data, coords=coords, attrs=attrs))
+
+
+#: Why a summary value of a curve is NaN, in words (rtgel.datasets.MISSING_REASON).
+SUMMARY_MISSING = {
+    "limit_alpha": "NaN: the curve passed no load maximum",
+    "alpha_unstable": "NaN: no loss of stability found on the states checked",
+    "critical_ratio": "NaN: the curve did not end where the solver could not continue from a stable state",
+    "alpha_cavitation": "NaN: the largest mean stress stayed below the cavitation limit 5G/2",
+    "cavitation_r": "NaN: the largest mean stress stayed below the cavitation limit 5G/2",
+    "cavitation_z": "NaN: the largest mean stress stayed below the cavitation limit 5G/2",
+    "unstable_mode_r": "NaN: no loss of stability found (alpha_unstable is NaN)",
+    "unstable_mode_z": "NaN: no loss of stability found (alpha_unstable is NaN)",
+}
+
+#: The sentinel of the integer arrays, declared as their _FillValue, and what it means.
+INTEGER_FILL = {
+    "triangles": (-1, "padding beyond this mesh's triangles"),
+    "negative_eigenvalues": (-1, "not checked at this alpha (the inertia is counted at every few points and at the end)"),
+}
+
+
+def declare_missing(ds):
+    """Say why every NaN of a curve dataset stands where it does, and declare the integer sentinels as
+    _FillValue (docs/design.md#datasets): a per-alpha value refers to its `status` (not reached, past a
+    load maximum), a saved field is NaN at a saved alpha the continuation did not reach, a summary value
+    has its reason in SUMMARY_MISSING. Works on one curve and on the collected family."""
+    from ..datasets import MISSING_REASON
+
+    for name, var in ds.data_vars.items():
+        if name in INTEGER_FILL:
+            fill, meaning = INTEGER_FILL[name]
+            var.attrs.update({"_FillValue": np.int32(fill), MISSING_REASON: f"{fill}: {meaning}"})
+        elif var.dtype.kind != "f":
+            continue
+        elif name in SUMMARY_MISSING:
+            var.attrs[MISSING_REASON] = SUMMARY_MISSING[name]
+        elif "alpha" in var.dims:
+            var.attrs["ancillary_variables"] = "status"
+        elif "alpha_saved" in var.dims:
+            var.attrs[MISSING_REASON] = "NaN at a saved alpha the continuation did not reach (alpha_stop)"
+    return ds
 
 
 def _point_variables(curve):
@@ -188,14 +229,14 @@ def _field_variables(surface, vertices):
     return {
         "surface_r": (("alpha_saved", "surface_point"), surf[0], {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "deformed radial coordinate of the free surface"}),
         "surface_z": (("alpha_saved", "surface_point"), surf[1], {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "deformed axial coordinate of the free surface (film surface at 0 in the reference)"}),
-        "surface_two_w": (("alpha_saved", "surface_point"), surf[2], {"units": one, "long_name": "strain-energy density 2W/G on the free surface"}),
+        "surface_two_w": (("alpha_saved", "surface_point"), surf[2], {"units": one, "long_name": "strain-energy density 2W/G on the free surface", "coordinates": "surface_r surface_z"}),
         "surface_r_ref": (("surface_point",), sr, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "reference radial coordinate of the free-surface point"}),
         "surface_z_ref": (("surface_point",), sz, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "reference axial coordinate of the free-surface point"}),
         "vertex_r_ref": (("vertex",), vr, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "reference radial coordinate of the mesh vertex"}),
         "vertex_z_ref": (("vertex",), vz, {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "reference axial coordinate of the mesh vertex"}),
         "vertex_r": (("alpha_saved", "vertex"), vert[0], {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "deformed radial coordinate of the mesh vertex"}),
         "vertex_z": (("alpha_saved", "vertex"), vert[1], {"units": "1", "comment": "in units of the capillary length l_c", "long_name": "deformed axial coordinate of the mesh vertex"}),
-        "vertex_two_w": (("alpha_saved", "vertex"), vert[2], {"units": one, "long_name": "strain-energy density 2W/G at the mesh vertex"}),
+        "vertex_two_w": (("alpha_saved", "vertex"), vert[2], {"units": one, "long_name": "strain-energy density 2W/G at the mesh vertex", "coordinates": "vertex_r vertex_z"}),
         "triangles": (("triangle", "corner"), tris.astype(np.int32), {"units": one, "long_name": "mesh triangles as vertex indices (-1: padding)"}),
     }
 
@@ -267,4 +308,18 @@ def collect_curves(curves, shapes=None):
     ds.attrs.update({k: curves[0].attrs[k] for k in keep})
     ds.attrs["flag_meanings_status"] = STATUS_FLAG_MEANINGS
     ds.attrs["title"] = "Axisymmetric FEM stretch lambda(alpha) of the seed-drop family (paper Fig. 3)"
+    return declare_padding(ds)
+
+
+def declare_padding(ds):
+    """Add to the missing_reason of every mesh array that the drops' meshes differ in size, so that
+    the NaN past a drop's own vertices or surface points is padding."""
+    from ..datasets import MISSING_REASON
+
+    for var in ds.data_vars.values():
+        if var.dtype.kind == "f" and ("vertex" in var.dims or "surface_point" in var.dims):
+            own = "n_vertices" if "vertex" in var.dims else "surface points"
+            pad = f"NaN beyond this drop's {own}: padding (the drops' meshes differ in size)"
+            reason = var.attrs.get(MISSING_REASON)
+            var.attrs[MISSING_REASON] = f"{reason}; {pad}" if reason else pad
     return ds

@@ -17,7 +17,7 @@ import xarray as xr
 
 from .. import params, pendant
 from ..config import element_from_config, settings_from_config
-from .curves import solve_drop
+from .curves import declare_padding, solve_drop
 
 
 def alpha_at_speed(exp, omega_rpm, G_Pa, h0_over_lc):
@@ -58,7 +58,7 @@ def _stack(runs, h0s):
     out = out.assign_coords(h0_over_lc=("h0_over_lc", np.asarray(h0s, float), {"units": "1", "long_name": "seed-drop height h0/l_c"}))
     out["triangles"] = out["triangles"].fillna(-1).astype(np.int32)
     out["message"] = out["message"].astype(str)
-    return out
+    return declare_padding(out)
 
 
 def stepped_drops(exp, G_Pa, omega_steps_rpm, h0_over_lc, n_omega, fem_cfg, shapes_cfg, threads=1):

@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from rtgel.datasets import MISSING_REASON
 from rtgel.fem.continuation import STATUS_FLAG_MEANINGS, continuation
 from rtgel.fem.curves import STRETCH_DEFINITION, solve_drop
 
@@ -124,6 +125,8 @@ def check_dataset(drops, alphas, spec=None, newton=None, settings=None, film_hei
     names = {"edge": "the edge midpoint (r = a)", "corner": "the hexagon's corner", "foot_0": "r = 1.05 r_foot at 0 degrees (towards the edge midpoint)", "foot_30": "r = 1.05 r_foot at 30 degrees (towards the corner)"}
     for i, key in enumerate(FILM_POINTS):
         data[f"film_uz_{key}"] = (D, film[:, i], {"units": one, "comment": lc, "long_name": f"u_z of the film surface of the hexagonal cell at {names[key]}"})
+    for name, kinds in ANCILLARY_STATUS.items():  # a NaN on the alpha grid: the status of its curves says why
+        data[name][2]["ancillary_variables"] = " ".join(f"status_{k}" for k in kinds)
     data.update(_surface_variables(runs))
     coords = {
         "h0_over_lc": ("h0_over_lc", h0, {"units": one, "long_name": "drop height h0 / l_c"}),
@@ -141,6 +144,15 @@ def check_dataset(drops, alphas, spec=None, newton=None, settings=None, film_hei
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+#: The curves each per-alpha value is made of, whose status flags say why it is NaN where it is.
+ANCILLARY_STATUS = {
+    "stretch_hex": ("hexagon",), "stretch_axi": ("axi",), "stretch_circle": ("circle",),
+    "relative_difference": ("hexagon", "axi"), "relative_difference_hex_circle": ("hexagon", "circle"),
+    "relative_error_circle": ("circle", "axi"), "volume_change_hexagon": ("hexagon",), "volume_change_circle": ("circle",),
+    **{f"film_uz_{key}": ("hexagon",) for key in FILM_POINTS},
+}
+
+
 def _surface_variables(runs):
     """The hexagon wedge's deformed boundary at its last solved alpha, padded over the drops."""
     nv = max(len(run["surface"].get("xyz", ())) for run in runs)
@@ -151,8 +163,9 @@ def _surface_variables(runs):
     alpha = np.array([run["surface"].get("alpha", np.nan) for run in runs])
     one, lc = "1", "in units of the capillary length l_c"
     V, T = ("h0_over_lc", "surface_vertex"), ("h0_over_lc", "surface_triangle", "corner")
-    out = {f"surface_{c}": (V, xyz[..., i], {"units": one, "comment": lc, "long_name": f"deformed {c} of the hexagonal wedge's boundary vertex at alpha_surface"}) for i, c in enumerate("xyz")}
-    out["surface_two_w"] = (V, two_w, {"units": one, "long_name": "strain-energy density 2W/G at the boundary vertex (P1 interpolant)"})
-    out["surface_triangles"] = (T, tris.astype(np.int32), {"units": one, "long_name": "boundary triangles as surface_vertex indices (-1: padding)"})
+    pad = {MISSING_REASON: "NaN beyond this drop's boundary vertices: padding (the drops' meshes differ in size)"}
+    out = {f"surface_{c}": (V, xyz[..., i], {"units": one, "comment": lc, "long_name": f"deformed {c} of the hexagonal wedge's boundary vertex at alpha_surface", **pad}) for i, c in enumerate("xyz")}
+    out["surface_two_w"] = (V, two_w, {"units": one, "long_name": "strain-energy density 2W/G at the boundary vertex (P1 interpolant)", "coordinates": "surface_x surface_y surface_z", **pad})
+    out["surface_triangles"] = (T, tris.astype(np.int32), {"units": one, "long_name": "boundary triangles as surface_vertex indices (-1: padding)", "_FillValue": np.int32(-1), MISSING_REASON: "-1: padding beyond this drop's boundary triangles"})
     out["alpha_surface"] = ("h0_over_lc", alpha, {"units": one, "long_name": "alpha of the saved deformed surface (the largest solved)"})
     return out

@@ -30,13 +30,14 @@ CURVES = {
 
 
 def figure_data(ds: xr.Dataset, plotting: dict) -> FigureData:
-    """The curves over alpha for each drop (table: curve, h0_over_lc, alpha, value). Drawn: the
+    """The curves over alpha for each drop (table: h0_over_lc, alpha and one column per curve, its unit in
+    its name). Drawn: the
     deformed surface of the tallest drop (xyz, 2W/G, triangles), its h0 and alpha."""
     rows = []
     for h0 in ds.h0_over_lc.values:
         one = ds.sel(h0_over_lc=h0)
-        for curve, (var, scale) in CURVES.items():
-            rows.append(pd.DataFrame({"curve": curve, "h0_over_lc": float(h0), "alpha": ds.alpha.values, "value": scale * one[var].values}))
+        curves = {curve: scale * one[var].values for curve, (var, scale) in CURVES.items()}
+        rows.append(pd.DataFrame({"h0_over_lc": float(h0), "alpha": ds.alpha.values, **curves}))
     tall = ds.isel(h0_over_lc=-1)
     tris = tall.surface_triangles.values
     tris = tris[(tris >= 0).all(axis=1)]
@@ -54,8 +55,7 @@ def _curves(table, ax_a, ax_b) -> None:
         t = table[table.h0_over_lc == h0]
 
         def line(name):
-            s = t[t.curve == name]
-            return s.alpha.values, s.value.values
+            return t.alpha.values, t[name].values
 
         ax_a.plot(*line("stretch_hex"), color=c, marker="o", ms=2.5, label=rf"hexagon, $h_0 = {h0:g}\,\ell_c$")
         ax_a.plot(*line("stretch_axi"), color=c, ls="--", lw=1.0, label="axisymmetric" if i == 0 else None)

@@ -21,7 +21,7 @@ from .common import FigureData, stored_cut
 
 def figure_data(initial: xr.Dataset, beta_ds: xr.Dataset, beta_source: str, beta_value: float, plotting: dict) -> FigureData:
     """P(h/l_c) of Eq. 4 on a grid of h/l_c for each alpha~ of the colour scale: alpha_tilde,
-    h_over_lc, pdf, with the beta, mu and sigma of the curves (table; nothing else drawn)."""
+    h_over_lc, pdf_of_h_over_lc, with the beta and the mu_log_h0_over_lc, sigma_log_h0_over_lc of the curves (table; nothing else drawn)."""
     beta, _ = select_beta(beta_ds, beta_source, beta_value)
     mu, sigma, cut = float(initial["mu"]), float(initial["sigma"]), stored_cut(initial)
     alphas = np.linspace(0.0, plotting["alpha_tilde_max"], plotting["n_curves"])
@@ -29,7 +29,7 @@ def figure_data(initial: xr.Dataset, beta_ds: xr.Dataset, beta_source: str, beta
     rows = []
     for a in alphas:
         pdf = stats.HairDistribution(a, beta=beta, mu=mu, sigma=sigma, cut=cut).pdf(y)
-        rows.append(pd.DataFrame({"alpha_tilde": a, "h_over_lc": y, "pdf": pdf, "beta": beta, "mu": mu, "sigma": sigma}))
+        rows.append(pd.DataFrame({"alpha_tilde": a, "h_over_lc": y, "pdf_of_h_over_lc": pdf, "beta": beta, "mu_log_h0_over_lc": mu, "sigma_log_h0_over_lc": sigma}))
     return FigureData(pd.concat(rows, ignore_index=True))
 
 
@@ -40,12 +40,12 @@ def plot(data: FigureData, plotting: dict):
     cmap = style.plt.get_cmap(plotting.get("evolution_colormap", plotting["colormap"]))
     norm = colors.Normalize(vmin=0.0, vmax=plotting["alpha_tilde_max"])
     for a, d in table.groupby("alpha_tilde", sort=True):
-        ax.plot(d.h_over_lc, d.pdf, color=cmap(norm(a)), lw=0.9)
+        ax.plot(d.h_over_lc, d.pdf_of_h_over_lc, color=cmap(norm(a)), lw=0.9)
     ax.set_xlabel(r"$h/\ell_c$")
     ax.set_ylabel(r"$\mathcal{P}_{\tilde\alpha}(h/\ell_c)$ (Eq. 4)")
     ax.set_xlim(0.0, plotting["h_over_lc_max"])
     ax.set_ylim(0.0, None)
-    beta, mu, sigma = (float(table[k].iloc[0]) for k in ("beta", "mu", "sigma"))
+    beta, mu, sigma = (float(table[k].iloc[0]) for k in ("beta", "mu_log_h0_over_lc", "sigma_log_h0_over_lc"))
     ax.text(0.97, 0.95, rf"$\mu = {mu:.3f}$, $\sigma = {sigma:.3f}$" + "\n" + rf"$\beta = {beta:.3f}$", transform=ax.transAxes, ha="right", va="top", fontsize=7)
     sm = style.plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, label=r"$\tilde\alpha = \rho g_{\mathrm{eff}} \ell_c / G$")

@@ -52,12 +52,12 @@ def flagged_heights(ds: xr.Dataset) -> np.ndarray:
 
 def figure_data(initial: xr.Dataset, hairs: list[xr.Dataset], plotting: dict) -> FigureData:
     """Every curve drawn, as a long table: panel, dataset, curve (histogram/lognormal/model/flagged: the flagged
-    hairs' heights at y = 0), x, y.
+    hairs' heights at density 0), height_over_lc, pdf_of_height_over_lc.
     Drawn: panels, one (title, annotation) per panel A, B, ..."""
     rows = []
 
     def add(panel, name, curve, x, y):
-        rows.append(pd.DataFrame({"panel": panel, "dataset": name, "curve": curve, "x": np.asarray(x, float), "y": np.asarray(y, float)}))
+        rows.append(pd.DataFrame({"panel": panel, "dataset": name, "curve": curve, "height_over_lc": np.asarray(x, float), "pdf_of_height_over_lc": np.asarray(y, float)}))
 
     centres, dens, upper = histogram(initial["h0_over_lc"].values, plotting["bins"])
     name = initial.attrs.get("dataset", "initial")
@@ -81,22 +81,22 @@ def figure_data(initial: xr.Dataset, hairs: list[xr.Dataset], plotting: dict) ->
 def _draw_panel(ax, t: pd.DataFrame, letter: str, title: str, text: str) -> None:
     """One panel: histogram, initial fit dashed, the model of Eq. 4 (panels B, ...) solid."""
     h = t[t.curve == "histogram"]
-    w = float(h.x.iloc[1] - h.x.iloc[0]) if len(h) > 1 else 0.1
-    ax.bar(h.x, h.y, width=w, color="0.7", edgecolor="white", lw=0.3, label="heights (histogram)")
+    w = float(h.height_over_lc.iloc[1] - h.height_over_lc.iloc[0]) if len(h) > 1 else 0.1
+    ax.bar(h.height_over_lc, h.pdf_of_height_over_lc, width=w, color="0.7", edgecolor="white", lw=0.3, label="heights (histogram)")
     ln = t[t.curve == "lognormal"]
-    ax.plot(ln.x, ln.y, "k--", lw=1.0, label=r"initial fit $\mathcal{LN}_{\mu,\sigma}$")
+    ax.plot(ln.height_over_lc, ln.pdf_of_height_over_lc, "k--", lw=1.0, label=r"initial fit $\mathcal{LN}_{\mu,\sigma}$")
     if letter == "A":
         ax.set_xlabel(r"$h_0/\ell_c$")
     else:
         m = t[t.curve == "model"]
-        ax.plot(m.x, m.y, color="C3", lw=1.3, label="model (Eq. 4)")
+        ax.plot(m.height_over_lc, m.pdf_of_height_over_lc, color="C3", lw=1.3, label="model (Eq. 4)")
         f = t[t.curve == "flagged"]
         if len(f):
-            ax.plot(f.x, f.y, ls="none", marker="|", ms=9, mew=1.2, color="red", clip_on=False, label="flagged hair (contamination posterior > 0.5)")
+            ax.plot(f.height_over_lc, f.pdf_of_height_over_lc, ls="none", marker="|", ms=9, mew=1.2, color="red", clip_on=False, label="flagged hair (contamination posterior > 0.5)")
         ax.set_xlabel(r"$h/\ell_c$")
     ax.text(0.97, 0.95, text, transform=ax.transAxes, ha="right", va="top", fontsize=7, linespacing=1.3)
     ax.set_title(title, fontsize=7, loc="right")
-    ax.set_xlim(0.0, max(float(h.x.max() + w), float(t.x[t.curve == "flagged"].max() + w) if (t.curve == "flagged").any() else 0.0))
+    ax.set_xlim(0.0, max(float(h.height_over_lc.max() + w), float(t.height_over_lc[t.curve == "flagged"].max() + w) if (t.curve == "flagged").any() else 0.0))
     ax.set_ylim(0.0, None)
     ax.set_ylabel("probability density")
     style.panel_label(ax, letter)

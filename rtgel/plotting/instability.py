@@ -17,7 +17,10 @@ from .common import FigureData
 def figure_data(sweep: xr.Dataset, plotting: dict) -> FigureData:
     """Wavelength and growth time per melt, R and Omega1 (table); drawn: the viscosity and coating
     thickness of the growth time, when the sweep records them."""
+    sweep = sweep.set_coords([n for n in ("melt_name",) if n in sweep.data_vars])  # rtgel.datasets reads it as a variable
     table = sweep[["wavelength", "growth_time"]].to_dataframe().reset_index()
+    table = table.assign(melt=table.pop("melt_name"))[["melt", "R", "omega1", "wavelength", "growth_time"]]
+    table.columns = ["melt", "R_m", "omega1_rpm", "wavelength_m", "growth_time_s"]
     drawn = {"viscosity_Pa_s": sweep.attrs.get("viscosity_Pa_s"), "coating_thickness_m": sweep.attrs.get("coating_thickness_m")}
     return FigureData(table, drawn)
 
@@ -39,12 +42,12 @@ def plot(data: FigureData, plotting: dict):
     colors = style.plt.get_cmap("tab10")
     styles = ["-", "--", ":", "-."]
     for i, melt in enumerate(pd.unique(table["melt"])):
-        for j, R in enumerate(pd.unique(table.R)):
-            d = table[(table["melt"] == melt) & (table.R == R)]
+        for j, R in enumerate(pd.unique(table.R_m)):
+            d = table[(table["melt"] == melt) & (table.R_m == R)]
             label = f"{melt}, R = {1e3 * R:.1f} mm"
             kw = dict(color=colors(j), ls=styles[i % len(styles)], label=label)
-            ax_w.plot(d.omega1.values, 1e3 * d.wavelength.values, **kw)
-            ax_t.plot(d.omega1.values, d.growth_time.values, **kw)
+            ax_w.plot(d.omega1_rpm.values, 1e3 * d.wavelength_m.values, **kw)
+            ax_t.plot(d.omega1_rpm.values, d.growth_time_s.values, **kw)
     ax_w.set_xlabel(r"$\Omega_1$ (rpm)")
     ax_w.set_ylabel(r"wavelength $2\pi\sqrt{2}\,\ell_c$ (mm)")
     ax_t.set_xlabel(r"$\Omega_1$ (rpm)")

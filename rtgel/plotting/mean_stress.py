@@ -19,11 +19,15 @@ from .common import FigureData
 #: Where the paper first sees voids at the hairs' roots (Materials and Methods).
 PAPER_VOIDS_ALPHA = 8.0
 
+#: The table's columns, named with their scale (the dataset's sigma_m is in G, its place in l_c).
+TABLE_COLUMNS = {"sigma_m_max": "sigma_m_max_over_G", "sigma_m_r": "sigma_m_r_over_lc", "sigma_m_z": "sigma_m_z_over_lc"}
+
 
 def figure_data(fem: xr.Dataset, plotting: dict) -> FigureData:
     """sigma_m_max, its place and the validity per drop and alpha (table); drawn: each drop's
     alpha_cavitation and the cavitation stress of the dataset."""
     table = fem[["sigma_m_max", "sigma_m_r", "sigma_m_z", "valid", "status"]].to_dataframe().reset_index()
+    table = table.rename(columns=TABLE_COLUMNS)
     drawn = {
         "alpha_cavitation": dict(zip(fem.h0_over_lc.values.tolist(), fem.alpha_cavitation.values.tolist())),
         "cavitation_stress": float(fem.attrs.get("cavitation_stress_G", 2.5)),
@@ -43,8 +47,8 @@ def plot(data: FigureData, plotting: dict):
         valid = d.valid.values == 1
         # the dashed part starts at the last valid point, so that one invalid point still shows
         beyond = ~valid | np.append(~valid[1:], False)
-        ax.plot(d.alpha.values, np.where(valid, d.sigma_m_max.values, np.nan), color=c, lw=1.0)
-        ax.plot(d.alpha.values, np.where(beyond, d.sigma_m_max.values, np.nan), color=c, lw=0.6, ls="--")
+        ax.plot(d.alpha.values, np.where(valid, d.sigma_m_max_over_G.values, np.nan), color=c, lw=1.0)
+        ax.plot(d.alpha.values, np.where(beyond, d.sigma_m_max_over_G.values, np.nan), color=c, lw=0.6, ls="--")
     s_cav = drawn["cavitation_stress"]
     ax.axhline(s_cav, color="k", lw=0.8, ls=":", label=rf"cavitation limit $\sigma_m = {s_cav:g}\,G$")
     ax.axvline(PAPER_VOIDS_ALPHA, color="0.5", lw=0.8, ls="-.", label=r"voids seen at the root (paper)")

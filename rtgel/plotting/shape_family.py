@@ -16,22 +16,22 @@ from .common import FigureData
 
 def profiles(shapes: xr.Dataset) -> pd.DataFrame:
     """The profiles as a table: one row per drop h0/l_c and profile point, with r and z (l_c)."""
-    return shapes[["r", "z"]].to_dataframe().reset_index()
+    return shapes[["r", "z"]].to_dataframe().reset_index().rename(columns={"r": "r_over_lc", "z": "z_over_lc"})
 
 
 def draw_family(ax, table: pd.DataFrame, cmap, norm, scale_bar: bool = True) -> None:
     """Draw each profile of `profiles`, mirrored about the axis, coloured by h0/l_c, on the film line z = 0."""
     for h0 in pd.unique(table.h0_over_lc):
         d = table[table.h0_over_lc == h0]
-        r, z = d.r.values, d.z.values
+        r, z = d.r_over_lc.values, d.z_over_lc.values
         ax.plot(np.concatenate([-r[::-1], r]), np.concatenate([z[::-1], z]), color=cmap(norm(h0)), lw=1.0)
-    r_max = float(table.r.max())
+    r_max = float(table.r_over_lc.max())
     ax.axhline(0.0, color="0.5", lw=0.6)
     ax.set_aspect("equal")
     ax.set_xlim(-1.05 * r_max, 1.05 * r_max)
     if scale_bar:
         x0 = -r_max
-        y0 = 0.85 * float(table.z.max())
+        y0 = 0.85 * float(table.z_over_lc.max())
         ax.plot([x0, x0 + 1.0], [y0, y0], color="k", lw=2)
         ax.text(x0 + 0.5, y0 * 1.04, r"$\ell_c$", ha="center", va="bottom")
 

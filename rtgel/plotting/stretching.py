@@ -93,7 +93,7 @@ def figure_data(ds: xr.Dataset, measured: pd.DataFrame | None, plotting: dict) -
     lc_mm = 1e3 * float(ds.attrs["lc_m"])
     d = ds.isel(h0_over_lc=_shown(ds, plotting))
     top = np.nanmax(d["vertex_two_w"].values, axis=1)
-    panel_b = pd.DataFrame({"panel": "B", "h0_over_lc": float(d["h0_over_lc"]), "h0_mm": float(d["h0_mm"]), "omega_rpm": d["omega_step_rpm"].values, "h_mm": np.nan, "alpha": d["alpha_saved"].values, "max_two_w": top})
+    panel_b = pd.DataFrame({"panel": "B", "h0_over_lc": float(d["h0_over_lc"]), "h0_mm": float(d["h0_mm"]), "omega_rpm": d["omega_step_rpm"].values, "h_mm": np.nan, "alpha": d["alpha_saved"].values, "max_two_w_over_G": top})
     table = pd.concat([_curves(ds), panel_b], ignore_index=True)
     a = ds.attrs
     drawn = {
