@@ -21,6 +21,7 @@ import json
 import platform
 import subprocess
 import tarfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
@@ -28,6 +29,7 @@ import numpy as np
 
 from . import __version__
 from .datasets import atomic_path, package_versions
+from .measurements import MeasurementError, require_regular_file
 
 #: Version tag of the archive layout, checked by `verify`.
 ARCHIVE_FORMAT = "rtgel-archive/1"
@@ -41,6 +43,16 @@ MANIFEST_PACKAGES = ("ngsolve", "numpy", "scipy", "snakemake", "xarray", "netCDF
 DATASET_SUFFIXES = (".nc", ".csv")
 #: Folders of results/ that hold no datasets: figures (and their plotted data), logs, archives, reports.
 EXCLUDED_DIRS = ("figures", "logs", "archive", "compare", "report")
+#: Largest manifest read: a run's manifest is a few kB; a larger one is no manifest of this format, and
+#: reading it whole (JSON needs it whole) would let an archive fill the memory.
+MAX_MANIFEST_BYTES = 16 << 20
+#: Deepest nesting of JSON arrays and objects in a manifest (the format has 3 levels).
+MAX_MANIFEST_DEPTH = 8
+#: Largest member `compare` loads as a dataset: each is read into memory whole (NetCDF from memory,
+#: CSV by pandas), so this bounds the memory per member. The workflow's largest dataset is ~1.3 MB.
+MAX_DATASET_BYTES = 256 << 20
+#: Longest file name (bytes) most file systems take, less the temporary suffix of an atomic write.
+MAX_NAME_BYTES = 255 - 24
 #: Time stamp of every member (1 January 2021, the paper's year), so archives do not depend on when
 #: the files were written.
 MEMBER_MTIME = 1609459200
@@ -133,6 +145,9 @@ def write_archive(path, files, *, name: str, config, root=".", repo=None) -> dic
     Members are named by their path relative to `root` (so results/shapes/shapes.nc stays
     results/shapes/shapes.nc). Returns the manifest. Written atomically.
     """
+    if len(Path(path).name.encode()) > MAX_NAME_BYTES:
+        raise ArchiveError(f"{path}: the archive's file name is {len(Path(path).name.encode())} bytes long, over the "
+                           f"{MAX_NAME_BYTES} a file system takes (with the temporary of the atomic write): choose a shorter archive.name")
     root = Path(root).resolve()
     members: dict[str, Path] = {}
     for f in files:
@@ -203,9 +218,16 @@ class Verification:
 
 
 _REQUIRED_MANIFEST_KEYS = ("format", "name", "rtgel_version", "git", "software", "config", "files")
+#: The type of each manifest entry (git and files are checked further below).
+_MANIFEST_TYPES = {"format": str, "name": str, "rtgel_version": str, "git": dict, "software": dict, "config": str, "files": dict}
+
+
+def _type_name(value) -> str:
+    return {dict: "an object", list: "an array", str: "a string", bool: "a boolean", type(None): "null"}.get(type(value), "a number")
 
 
 def _check_manifest(manifest, problems: list[str]) -> dict | None:
+    """The manifest's files entry when the manifest has the format's shape (every problem named otherwise)."""
     if not isinstance(manifest, dict):
         problems.append(f"{MANIFEST}: not a JSON object")
         return None
@@ -213,25 +235,75 @@ def _check_manifest(manifest, problems: list[str]) -> dict | None:
     if missing:
         problems.append(f"{MANIFEST}: missing keys {missing}")
         return None
+    wrong = [f"{k!r} is {_type_name(manifest[k])}, expected {_type_name(t())}" for k, t in _MANIFEST_TYPES.items()
+             if not isinstance(manifest[k], t)]
+    if wrong:
+        problems.append(f"{MANIFEST}: wrong shape: " + "; ".join(wrong))
+        return None
     if manifest["format"] != ARCHIVE_FORMAT:
         problems.append(f"{MANIFEST}: format {manifest['format']!r}, expected {ARCHIVE_FORMAT!r}")
     software = manifest["software"]
-    absent = [k for k in ("python", "platform", "rtgel", *MANIFEST_PACKAGES) if k not in software]
+    absent = [k for k in ("python", "platform", "rtgel", *MANIFEST_PACKAGES) if not isinstance(software.get(k), str)]
     if absent:
-        problems.append(f"{MANIFEST}: software versions missing for {absent}")
+        problems.append(f"{MANIFEST}: software versions missing (or not strings) for {absent}")
     git = manifest["git"]
-    if not isinstance(git, dict) or "commit" not in git or "dirty" not in git:
+    if "commit" not in git or "dirty" not in git:
         problems.append(f"{MANIFEST}: git must record 'commit' and 'dirty'")
     files = manifest["files"]
-    if not isinstance(files, dict) or not all(
-        isinstance(v, dict) and isinstance(v.get("sha256"), str) and isinstance(v.get("size"), int)
-        for v in files.values()
-    ):
-        problems.append(f"{MANIFEST}: 'files' must map each member to its sha256 and size")
+    if not all(_is_entry(v) for v in files.values()):
+        problems.append(f"{MANIFEST}: 'files' must map each member to its sha256 (64 hex digits) and size (an integer >= 0)")
         return None
     if manifest["config"] not in files:
         problems.append(f"{MANIFEST}: the config {manifest['config']} has no checksum")
     return files
+
+
+def _is_entry(v) -> bool:
+    """A manifest file entry: {"sha256": 64 hex digits, "size": integer >= 0} and nothing else."""
+    if not (isinstance(v, dict) and set(v) == {"sha256", "size"}):
+        return False
+    digest, size = v["sha256"], v["size"]
+    hex_digest = isinstance(digest, str) and len(digest) == 64 and all(c in "0123456789abcdef" for c in digest)
+    return hex_digest and isinstance(size, int) and not isinstance(size, bool) and size >= 0
+
+
+def _unique_keys(pairs):
+    """object_pairs_hook of json.loads: an object naming a key twice is ambiguous (which entry counts?)."""
+    keys = [k for k, _ in pairs]
+    if len(set(keys)) != len(keys):
+        twice = sorted({k for k in keys if keys.count(k) > 1})
+        raise ValueError(f"the key {twice[0]!r} appears twice in one object")
+    return dict(pairs)
+
+
+def _nesting_depth(data: bytes) -> int:
+    """The deepest nesting of arrays and objects in JSON text, outside strings (one linear pass)."""
+    depth = deepest = 0
+    in_string = escaped = False
+    for c in data.decode("utf-8", errors="replace"):
+        if in_string:
+            escaped, in_string = (False, True) if escaped else (c == "\\", c != '"')
+        elif c == '"':
+            in_string = True
+        elif c in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif c in "]}":
+            depth -= 1
+    return deepest
+
+
+def parse_manifest(data: bytes, problems: list[str]):
+    """The manifest's JSON (None with the problem named): bounded depth, no repeated key, valid UTF-8 JSON."""
+    depth = _nesting_depth(data)
+    if depth > MAX_MANIFEST_DEPTH:
+        problems.append(f"{MANIFEST}: nested {depth} levels deep, more than the {MAX_MANIFEST_DEPTH} a manifest can have")
+        return None
+    try:
+        return json.loads(data, object_pairs_hook=_unique_keys)
+    except (ValueError, RecursionError) as exc:
+        problems.append(f"{MANIFEST}: not valid JSON ({exc})")
+        return None
 
 
 def _safe_member_name(name: str) -> bool:
@@ -243,11 +315,12 @@ def _read_members(path, result: Verification) -> tuple[dict[str, tuple[str, int]
     """SHA-256 and size of every regular member with a safe name, and the manifest's bytes.
 
     Every member's name goes to `result.members`; one that is no regular file, has an unsafe name or
-    appears twice goes to `result.problems`.
+    appears twice goes to `result.problems`, and so does anything after the tar's end-of-archive blocks
+    (a member hidden there is invisible to tar). Members are read in blocks: memory stays bounded.
     """
     problems = result.problems
     digests: dict[str, tuple[str, int]] = {}
-    manifest_data = None
+    manifest_blocks = None
     with tarfile.open(path, mode="r:gz") as tar:
         for member in tar:
             name = member.name
@@ -261,15 +334,58 @@ def _read_members(path, result: Verification) -> tuple[dict[str, tuple[str, int]
             if name in digests:
                 problems.append(f"{name}: appears more than once")
                 continue
+            if name == MANIFEST:
+                if member.size > MAX_MANIFEST_BYTES:
+                    problems.append(f"{MANIFEST}: {member.size} bytes, more than the {MAX_MANIFEST_BYTES} a manifest can have")
+                    continue
+                manifest_blocks = []
             f = tar.extractfile(member)
             h, size = hashlib.sha256(), 0
             for block in iter(lambda: f.read(1 << 20), b""):
                 h.update(block)
                 size += len(block)
                 if name == MANIFEST:
-                    manifest_data = (manifest_data or b"") + block
+                    manifest_blocks.append(block)  # joined once below: linear in the manifest's size
             digests[name] = (h.hexdigest(), size)
-    return digests, manifest_data
+        _check_tar_end(tar, problems)
+    return digests, None if manifest_blocks is None else b"".join(manifest_blocks)
+
+
+def _check_tar_end(tar: tarfile.TarFile, problems: list[str]) -> None:
+    """After the last member tar has only zero blocks (end-of-archive and record padding): anything else
+    there (a member appended after the end, stray bytes) is data `verify` could not check."""
+    stream = tar.fileobj
+    stream.seek(tar.offset)
+    at = tar.offset
+    for block in iter(lambda: stream.read(1 << 20), b""):
+        if block.count(0) != len(block):
+            first = next(i for i, b in enumerate(block) if b)
+            problems.append(f"data after the tar's end-of-archive blocks (at byte {at + first} of the tar): "
+                            "a member or bytes hidden from tar")
+            return
+        at += len(block)
+
+
+def _check_gzip_stream(path, problems: list[str]) -> None:
+    """The file is one gzip stream and nothing else: bytes or a second gzip stream after the first
+    (which gzip readers silently join or skip) are named. Decompressed in bounded blocks, then dropped."""
+    d = zlib.decompressobj(wbits=16 + zlib.MAX_WBITS)
+    offset = 0
+    with open(path, "rb") as raw:
+        for chunk in iter(lambda: raw.read(1 << 20), b""):
+            if d.eof:
+                trailing = chunk
+            else:
+                data = chunk
+                while data and not d.eof:
+                    d.decompress(data, 1 << 20)  # at most 1 MiB out per call; the rest waits in unconsumed_tail
+                    data = d.unconsumed_tail
+                trailing = d.unused_data if d.eof else b""
+            if trailing:
+                problems.append(f"bytes after the end of the gzip stream (from byte {offset + len(chunk) - len(trailing)} "
+                                "of the file): data `verify` could not check")
+                return
+            offset += len(chunk)
 
 
 def _check_members(files: dict, digests: dict[str, tuple[str, int]], problems: list[str]) -> None:
@@ -298,21 +414,25 @@ def verify_archive(path) -> Verification:
     result = Verification(path)
     problems = result.problems
     try:
-        digests, manifest_data = _read_members(path, result)
-    except FileNotFoundError:
-        problems.append(f"{path}: no such file")
+        require_regular_file(path, "archive")
+    except MeasurementError as exc:
+        problems.append(str(exc) if "not found" not in str(exc) else f"{path}: no such file")
         return result
-    except (tarfile.TarError, OSError, EOFError, gzip.BadGzipFile, ValueError) as exc:
+    try:
+        _check_gzip_stream(path, problems)
+        if problems:
+            return result
+        digests, manifest_data = _read_members(path, result)
+    except (tarfile.TarError, OSError, EOFError, gzip.BadGzipFile, ValueError, zlib.error) as exc:
         problems.append(f"{path}: not a readable .tar.gz archive (corrupt or truncated): {exc}")
         return result
 
     if manifest_data is None:
-        problems.append(f"{MANIFEST}: missing from the archive")
+        if MANIFEST not in result.members:
+            problems.append(f"{MANIFEST}: missing from the archive")
         return result
-    try:
-        manifest = json.loads(manifest_data)
-    except ValueError as exc:
-        problems.append(f"{MANIFEST}: not valid JSON ({exc})")
+    manifest = parse_manifest(manifest_data, problems)
+    if manifest is None:
         return result
     files = _check_manifest(manifest, problems)
     if files is None:
@@ -364,6 +484,13 @@ def _load(name: str, data: bytes):
     return _nc_dataset(data, name) if name.endswith(".nc") else _csv_dataset(data)
 
 
+def _check_dataset_size(where, size: int) -> None:
+    """ArchiveError naming `where` for a dataset over MAX_DATASET_BYTES (each is loaded whole into memory)."""
+    if size > MAX_DATASET_BYTES:
+        raise ArchiveError(f"{where}: {size} bytes, more than the {MAX_DATASET_BYTES} a dataset is loaded with "
+                           "(rtgel.archive.MAX_DATASET_BYTES): no dataset of this workflow is that large")
+
+
 def load_result_set(source) -> ResultSet:
     """The datasets of an archive (verified first) or of a results folder (or a folder holding results/)."""
     source = Path(source)
@@ -373,6 +500,7 @@ def load_result_set(source) -> ResultSet:
         for p in sorted(root.rglob("*")):
             rel = p.relative_to(root).as_posix()
             if p.is_file() and is_dataset_path(rel):
+                _check_dataset_size(p, p.stat().st_size)
                 try:
                     datasets[rel] = _load(rel, p.read_bytes())
                 except Exception as exc:  # noqa: BLE001 - name the file, whatever the reader says
@@ -382,6 +510,10 @@ def load_result_set(source) -> ResultSet:
         return ResultSet(str(source), datasets)
     if not source.exists():
         raise ArchiveError(f"{source}: no such archive or folder")
+    try:
+        require_regular_file(source, "archive or results folder")
+    except MeasurementError as exc:
+        raise ArchiveError(str(exc)) from None
     check = verify_archive(source)
     if not check.ok:
         raise ArchiveError(check.summary())
@@ -391,6 +523,7 @@ def load_result_set(source) -> ResultSet:
         for member in tar:
             if member.name.startswith(prefix) and is_dataset_path(member.name[len(prefix) :]):
                 rel = member.name[len(prefix) :]
+                _check_dataset_size(f"{source}: member {member.name}", member.size)
                 try:
                     datasets[rel] = _load(rel, tar.extractfile(member).read())
                 except Exception as exc:  # noqa: BLE001

@@ -10,12 +10,14 @@ Every problem stops with a ``MeasurementError`` naming the file and, where there
 (data rows are counted from 1, the file line is given too): a directory or a binary or non-UTF-8
 file, an empty file, a missing, repeated or (without a declared column) ambiguous height column, a
 row with more cells than the header (a decimal comma: ``0,718``), an unknown unit, a non-numeric,
-non-finite, negative, zero or vanishing height (below MIN_HEIGHT_OVER_LC), too few heights to fit.
+non-finite, negative, zero or vanishing height (below MIN_HEIGHT_OVER_LC), one beyond any hair (above
+MAX_HEIGHT_OVER_LC), too few heights to fit; a FIFO or device given as the file (``require_regular_file``).
 """
 
 from __future__ import annotations
 
 import csv
+import stat
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +29,9 @@ DIMENSIONLESS = "lc"
 #: Smallest height accepted, in l_c: a millionth of the capillary length (sub-nanometre) is no drop or hair
 #: but a unit or typing error, and Eq. 3's inverse squares the height (1e-300 would underflow to 0).
 MIN_HEIGHT_OVER_LC = 1e-6
+#: Largest height accepted, in l_c: a billion capillary lengths (400 km at l_c = 0.4 mm) is no hair but a unit
+#: or l_c error, and beyond it Eq. 3's inverse overflows (a 1e6 mm hair, 2.4e6 l_c, is an outlier to name, not refuse).
+MAX_HEIGHT_OVER_LC = 1e9
 #: Fewest heights a fit takes (a log-normal or an alpha~ with its interval from a single height is no fit).
 MIN_FIT_HEIGHTS = 2
 
@@ -64,14 +69,28 @@ def _unit_from_column(column):
     return None
 
 
+def require_regular_file(path, what="file") -> Path:
+    """`path` as a Path if it names a regular file (a symbolic link to one counts); a MeasurementError naming
+    it otherwise: missing, a directory, or a FIFO, socket or device, whose reading would wait forever (a named
+    pipe with no writer) or never end (/dev/zero). `what` says what the file was to be ("CSV file", "archive")."""
+    path = Path(path)
+    try:
+        mode = path.stat().st_mode
+    except FileNotFoundError:
+        raise MeasurementError(path, f"{what} not found") from None
+    except OSError as exc:
+        raise MeasurementError(path, f"cannot read the {what}: {exc.strerror or exc}") from None
+    if stat.S_ISREG(mode):
+        return path
+    kind = ("a directory" if stat.S_ISDIR(mode) else "a FIFO (named pipe)" if stat.S_ISFIFO(mode) else
+            "a socket" if stat.S_ISSOCK(mode) else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "no regular file")
+    raise MeasurementError(path, f"is {kind}; the {what} must be a regular file")
+
+
 def read_text(path) -> str:
     """The text of a measurement file (UTF-8, with or without a byte-order mark); a MeasurementError naming
-    the file if it is missing, a directory, binary or in another encoding."""
-    path = Path(path)
-    if path.is_dir():
-        raise MeasurementError(path, "is a directory, not a CSV file")
-    if not path.is_file():
-        raise MeasurementError(path, "file not found")
+    the file if it is missing, a directory, a FIFO or device, binary or in another encoding."""
+    path = require_regular_file(path, "CSV file")
     data = path.read_bytes()
     if b"\x00" in data:
         raise MeasurementError(path, "binary file (it contains NUL bytes), not a CSV text file")
@@ -161,6 +180,12 @@ def read_heights(path, column=None, unit=None, lc_m=None, min_count=1):
             raise MeasurementError(path, f"no value in column {column!r}", row=k, line=line)
         values[k - 1] = _height(path, cells[idx].strip(), column, k, line)
     h = values if unit == DIMENSIONLESS else values * UNITS_TO_M[unit] / float(lc_m)
+    huge = np.flatnonzero(~(h <= MAX_HEIGHT_OVER_LC))
+    if huge.size:
+        k = int(huge[0])
+        raise MeasurementError(path, f"height {values[k]:g} ({h[k]:.3g} l_c) in column {column!r} is above "
+                                     f"{MAX_HEIGHT_OVER_LC:g} l_c: no hair is that long; are the unit and l_c right?",
+                               row=k + 1, line=rows[k][0])
     tiny = np.flatnonzero(h < MIN_HEIGHT_OVER_LC)
     if tiny.size:
         k = int(tiny[0])

@@ -30,8 +30,21 @@ def hair_summary(alpha_tilde, surface, lc_m, mu=stats.PAPER_MU, sigma=stats.PAPE
     fp = (surface.forward(xs + dx, alpha_tilde) - surface.forward(xs - dx, alpha_tilde)) / (2 * dx)
     x_mode = xs[int(np.argmax(dist.initial.logpdf(xs) - np.log(fp)))]
     mm = lc_m * 1e3
-    return {"mode_h_mm": float(surface.forward(np.array([x_mode]), alpha_tilde)[0] * mm), "median_h_mm": float(q[1] * mm),
-            "q05_h_mm": float(q[0] * mm), "q95_h_mm": float(q[2] * mm), "max_h_mm": float(dist.support()[1] * mm)}
+    out = {"mode_h_mm": float(surface.forward(np.array([x_mode]), alpha_tilde)[0] * mm), "median_h_mm": float(q[1] * mm),
+           "q05_h_mm": float(q[0] * mm), "q95_h_mm": float(q[2] * mm), "max_h_mm": float(dist.support()[1] * mm)}
+    return out if all(np.isfinite(v) and v > 0 for v in out.values()) else None
+
+
+def coverage_problem(surface, cut):
+    """Why the surface cannot give the heights of drops up to the cut (None if it can): an FEM family whose
+    largest drop lies below the cut would stand in for the larger drops with its largest (clamped)."""
+    if surface.name != "fem":  # Eq. 3 has a beta for every drop (the shapes' end one beyond them)
+        return None
+    top = surface.h0_range[1]
+    if top < cut * (1 - 1e-3):
+        return (f"the FEM family's largest drop is h0/l_c = {top:.4g}, below the cut {cut:.5g}: it has no stretch for the "
+                "larger drops of the pattern")
+    return None
 
 
 def predict(G_Pa, experiment: params.Experiment, fem=None, beta=model.PAPER_BETA, mu=stats.PAPER_MU,
@@ -44,12 +57,17 @@ def predict(G_Pa, experiment: params.Experiment, fem=None, beta=model.PAPER_BETA
            "lc_mm": lc * 1e3, "wavelength_mm": float(instability.fastest_wavelength(lc)) * 1e3,
            "g_eff_m_per_s2": experiment.g_eff_m_per_s2, "alpha_tilde": a_t, "beta": beta, "mu": mu, "sigma": sigma,
            "cut_h0_over_lc": cut, "eq3": hair_summary(a_t, eq3, lc, mu, sigma, cut)}
+    if out["eq3"] is None or not all(np.isfinite(v) for v in (lc, a_t, out["g_eff_m_per_s2"], out["wavelength_mm"])):
+        raise ValueError(f"no finite hair heights at alpha~ = {a_t:.4g} (G {G_Pa:g} Pa, g_eff {experiment.g_eff_m_per_s2:g} m/s^2, "
+                         f"l_c {lc:g} m): the process or the drops' log-normal is out of any real range")
     out.update(out["eq3"], heights_model="eq3")
     if fem is not None:
         out["fem_max_alpha_tilde"] = fem.max_alpha_tilde(cut)
-        out["fem"] = hair_summary(a_t, fem, lc, mu, sigma, cut)
+        problem = coverage_problem(fem, cut) or (fem.beyond_reach(a_t, cut) if a_t > fem.max_alpha_tilde(cut) else None)
+        out["fem"] = None if problem else hair_summary(a_t, fem, lc, mu, sigma, cut)
         if out["fem"] is None:
-            out["fem_note"] = fem.beyond_reach(a_t, cut) + "; Eq. 3 only"
+            problem = problem or f"the FEM surface gives no finite hair heights at alpha~ = {a_t:.4g}"
+            out["fem_note"] = problem + "; Eq. 3 only"
         else:
             out.update(out["fem"], heights_model="fem")
     return out
@@ -74,6 +92,8 @@ def omega2_for_target(G_Pa, experiment: params.Experiment, surface, alpha_tilde=
     """Inverse design: (Omega2 in rpm, alpha~) giving a target alpha~ or median hair height (mm) at G; a
     ValueError with the reason where the target is beyond the surface's reach."""
     reach = surface.max_alpha_tilde(cut)
+    if problem := coverage_problem(surface, cut):
+        raise ValueError(problem)
     if median_h_mm is not None:
         alpha_tilde = _alpha_tilde_for_median(surface, experiment.lc_m, median_h_mm, reach, mu, sigma, cut)
     if alpha_tilde is None or not alpha_tilde > 0:

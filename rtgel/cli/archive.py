@@ -16,6 +16,7 @@ from pathlib import Path
 from ..archive import ArchiveError, verify_archive
 from ..compare import DEFAULT_ATOL, DEFAULT_RTOL, Tolerances, check_tolerance, compare
 from ..datasets import atomic_path
+from .options import require_output_apart
 
 EXIT_OK, EXIT_DIFFERENT, EXIT_ERROR = 0, 1, 2
 VERIFY_HELP = "check an archive's checksums and manifest"
@@ -102,6 +103,8 @@ def run_compare(args) -> int:
     """Compare `args.a` with `args.b`: exit 0 if they agree within tolerance, 1 if not, 2 if they
     could not be compared (whatever the reason: exit 1 must only ever mean "they differ")."""
     try:
+        if args.output:
+            require_output_apart(args.output, "-o", inputs=[args.a, args.b] + ([args.config] if args.config else []))
         tol = _tolerances(args)
         rows, md, table = compare(args.a, args.b, tol)
     except (ArchiveError, OSError, ValueError) as exc:

@@ -17,11 +17,13 @@ import sys
 import warnings
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from .. import calibration, model, params, stats
-from .fit import DEFAULTS
-from .options import level, number, positive
+from .fit import DEFAULTS, check_process
+from .options import (acceleration, alpha_tilde, capillary_length_mm, cut, density, height_mm, level, log_median, log_sd,
+                      modulus, number, radius, relative_error, speed, surface_tension)
 
 DEFAULT_FEM = "results/fem/lambda_alpha.nc"
 DEFAULT_SHAPES = "results/shapes/shapes.nc"
@@ -35,11 +37,11 @@ def register(subparsers):
 
 def _process_options(p, omega2_help):
     g = p.add_argument_group("process (SI, rpm)")
-    g.add_argument("--rho", type=positive, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
-    g.add_argument("--gamma", type=positive, default=DEFAULTS["gamma"], help="surface tension (N/m)")
-    g.add_argument("--R", type=positive, default=DEFAULTS["R"], help="cylinder radius (m)")
-    g.add_argument("--omega1", type=positive, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
-    g.add_argument("--omega2", type=positive, default=None, help=omega2_help)
+    g.add_argument("--rho", type=density, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
+    g.add_argument("--gamma", type=surface_tension, default=DEFAULTS["gamma"], help="surface tension (N/m)")
+    g.add_argument("--R", type=radius, default=DEFAULTS["R"], help="cylinder radius (m)")
+    g.add_argument("--omega1", type=speed, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
+    g.add_argument("--omega2", type=speed, default=None, help=omega2_help)
     return g
 
 
@@ -48,13 +50,13 @@ def _register_fit_drops(subparsers):
                               description=__doc__, formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("file", help="CSV: h0_mm,h_mm (or h0_over_lc,h_over_lc, um, m); optional drop, omega2_rpm, h0_err_mm, h_err_mm")
     g = _process_options(p, "speed of the stretching step (rpm), unless the file has omega2_rpm")
-    g.add_argument("--lc-mm", type=positive, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
-    g.add_argument("--g-eff", type=positive, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
+    g.add_argument("--lc-mm", type=capillary_length_mm, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
+    g.add_argument("--g-eff", type=acceleration, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
     m = p.add_argument_group("model")
     m.add_argument("--model", choices=("fem", "eq3"), default="fem", help="FEM surface, or Eq. 3 with beta from the shapes")
     m.add_argument("--fem", default=None, help=f"FEM family dataset (default {DEFAULT_FEM}; made by `{MAKE_FEM}`)")
     m.add_argument("--shapes", default=None, help=f"--model eq3: dataset with beta(h0/l_c) (default {DEFAULT_SHAPES}, else the FEM dataset)")
-    m.add_argument("--rel-err", type=positive, default=calibration.DEFAULT_REL_ERR,
+    m.add_argument("--rel-err", type=relative_error, default=calibration.DEFAULT_REL_ERR,
                    help="sd of h0 and h relative to the value, where the file has no h0_err_*/h_err_* columns")
     m.add_argument("--level", type=level, default=0.95, help="confidence level of the interval")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
@@ -64,19 +66,19 @@ def _register_fit_drops(subparsers):
 def _register_predict(subparsers):
     p = subparsers.add_parser("predict", help="hair heights of a process from G, or the Omega2 of a target",
                               description=__doc__, formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    p.add_argument("--G", type=positive, required=True, help="shear modulus of the gelled melt (Pa)")
+    p.add_argument("--G", type=modulus, required=True, help="shear modulus of the gelled melt (Pa)")
     p.add_argument("--melt", default=None, help="melt of config.yaml's melts (sets --rho, --gamma); default the paper's VPS-8")
     p.add_argument("--config", default="config.yaml", help="config file whose melts --melt names")
     _process_options(p, "speed of the stretching step (rpm); or give a target")
     t = p.add_mutually_exclusive_group()
-    t.add_argument("--target-alpha-tilde", type=positive, default=None, help="find the Omega2 giving this alpha~")
-    t.add_argument("--target-median-h-mm", type=positive, default=None, help="find the Omega2 giving this median hair height (mm)")
+    t.add_argument("--target-alpha-tilde", type=alpha_tilde, default=None, help="find the Omega2 giving this alpha~")
+    t.add_argument("--target-median-h-mm", type=height_mm, default=None, help="find the Omega2 giving this median hair height (mm)")
     p.add_argument("--model", choices=("fem", "eq3"), default=None, help="model of the inverse design (default fem if its dataset exists)")
     p.add_argument("--fem", default=None, help=f"FEM family dataset (default {DEFAULT_FEM})")
-    p.add_argument("--beta", type=number(0, 1), default=model.PAPER_BETA, help="beta of Eq. 3")
-    p.add_argument("--mu", type=number(), default=stats.PAPER_MU, help="mu of the initial log-normal of h0/l_c (Fig. 4A)")
-    p.add_argument("--sigma", type=positive, default=stats.PAPER_SIGMA, help="sigma of the initial log-normal")
-    p.add_argument("--cut", type=positive, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
+    p.add_argument("--beta", type=number(0, 1, high_open=True), default=model.PAPER_BETA, help="beta of Eq. 3")
+    p.add_argument("--mu", type=log_median, default=stats.PAPER_MU, help="mu of the initial log-normal of h0/l_c (Fig. 4A)")
+    p.add_argument("--sigma", type=log_sd, default=stats.PAPER_SIGMA, help="sigma of the initial log-normal")
+    p.add_argument("--cut", type=cut, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run_predict)
 
@@ -103,6 +105,8 @@ def _surface(args):
 
 def _g_eff(args, drops):
     """g_eff (m/s^2): --g-eff, or per row from the file's omega2_rpm, or from --omega2."""
+    if args.omega2 is not None and drops.omega2_rpm is not None:
+        raise ValueError(f"{drops.path} has omega2_rpm per row: leave out --omega2 (the column would win over it)")
     if args.g_eff is None:
         if drops.omega2_rpm is None and args.omega2 is None:
             raise ValueError("the acceleration jump needs --omega2, an omega2_rpm column or --g-eff")
@@ -115,7 +119,10 @@ def _g_eff(args, drops):
 def fit_drops(args) -> dict:
     lc = args.lc_mm * 1e-3 if args.lc_mm is not None else float(params.capillary_length(args.gamma, args.rho, args.R, args.omega1))
     drops = calibration.read_drops(args.file, lc_m=lc, rel_err=args.rel_err)
-    fit = calibration.fit_drops(drops, _surface(args), lc, args.rho, _g_eff(args, drops), level=args.level)
+    with np.errstate(over="ignore"):  # an overflow is refused by name in check_process
+        g_eff = _g_eff(args, drops)
+    check_process(args, lc, float(np.max(g_eff)))
+    fit = calibration.fit_drops(drops, _surface(args), lc, args.rho, g_eff, level=args.level)
     return calibration.fit_record(drops, fit, lc, args.rho)
 
 

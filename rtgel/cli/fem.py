@@ -38,12 +38,23 @@ def register(subparsers):
 
 def _check_options(args) -> None:
     """ValueError naming the option unless kH and maxh are positive and finite and 0 < rtol < 1."""
+    from ..fem.flat_layer import KH_RANGE, MAX_DENSE_DOFS, cell_radius, default_maxh, estimated_dofs
+
     if not (math.isfinite(args.kH) and args.kH > 0):
         raise ValueError(f"--kH must be a positive finite number, not {args.kH}")
-    if args.maxh is not None and not (math.isfinite(args.maxh) and args.maxh > 0):
-        raise ValueError(f"--maxh must be a positive finite number, not {args.maxh}")
-    if not 0 < args.rtol < 1:
-        raise ValueError(f"--rtol must lie between 0 and 1, not {args.rtol}")
+    low, high = KH_RANGE
+    if not low <= args.kH <= high:
+        raise ValueError(f"--kH must lie in [{low:g}, {high:g}] (below, the cell is wider than {cell_radius(low):.3g} H; above, "
+                         f"the threshold ~ 2 kH is beyond the search), not {args.kH:g}")
+    if args.maxh is not None and not (math.isfinite(args.maxh) and 0 < args.maxh <= 1):
+        raise ValueError(f"--maxh must be a number in (0, 1] (units of H: one element across the layer at most), not {args.maxh}")
+    maxh = default_maxh(args.kH) if args.maxh is None else args.maxh
+    if (estimate := estimated_dofs(args.kH, 1.0, maxh)) > MAX_DENSE_DOFS:
+        raise ValueError(f"--maxh {maxh:.3g} would mesh the cell with about {estimate:.3g} dofs, beyond the dense inertia "
+                         f"count's {MAX_DENSE_DOFS}: pass a larger --maxh")
+    # a bracket narrower than ~1e-10 of its end cannot be bisected in doubles (the loop would never stop)
+    if not (math.isfinite(args.rtol) and 1e-10 <= args.rtol < 1):
+        raise ValueError(f"--rtol must lie in [1e-10, 1), not {args.rtol}")
 
 
 def run_threshold(args) -> int:

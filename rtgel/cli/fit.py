@@ -21,11 +21,14 @@ import argparse
 import json
 import math
 
+import numpy as np
+
 from .. import model, params, stats
-from ..estimates import require_estimate
+from ..estimates import outlier_text, outliers, require_estimate
 from ..fits import MODELS, PatternFit, fit_pattern, one_sided_note
 from ..measurements import MIN_FIT_HEIGHTS, read_heights
-from .options import level, number, positive
+from .options import (acceleration, capillary_length_mm, cut, density, level, log_median, log_sd, number, radius, speed,
+                      surface_tension)
 
 # Paper defaults: VPS-8 on the R = 63.6 mm cylinder at Omega1 = 400 rpm (Materials and Methods, Fig. 4).
 DEFAULTS = {"rho": 1070.0, "gamma": 0.021, "R": 0.0636, "omega1": 400.0}
@@ -42,27 +45,27 @@ def register(subparsers):
     p.add_argument("--column", default=None, help="height column (default: h_over_lc or h_mm)")
     p.add_argument("--unit", default=None, help="unit of --column: lc, m, mm, um")
     g = p.add_argument_group("process (SI, rpm)")
-    g.add_argument("--rho", type=positive, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
-    g.add_argument("--gamma", type=positive, default=DEFAULTS["gamma"], help="surface tension (N/m)")
-    g.add_argument("--R", type=positive, default=DEFAULTS["R"], help="cylinder radius (m)")
-    g.add_argument("--omega1", type=positive, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
-    g.add_argument("--omega2", type=positive, default=None, help="speed of the stretching step (rpm); needed for G")
-    g.add_argument("--lc-mm", type=positive, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
-    g.add_argument("--g-eff", type=positive, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
+    g.add_argument("--rho", type=density, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
+    g.add_argument("--gamma", type=surface_tension, default=DEFAULTS["gamma"], help="surface tension (N/m)")
+    g.add_argument("--R", type=radius, default=DEFAULTS["R"], help="cylinder radius (m)")
+    g.add_argument("--omega1", type=speed, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
+    g.add_argument("--omega2", type=speed, default=None, help="speed of the stretching step (rpm); needed for G")
+    g.add_argument("--lc-mm", type=capillary_length_mm, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
+    g.add_argument("--g-eff", type=acceleration, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
     m = p.add_argument_group("model")
-    m.add_argument("--beta", type=number(0, 1), default=model.PAPER_BETA, help="beta of Eq. 2")
+    m.add_argument("--beta", type=number(0, 1, high_open=True), default=model.PAPER_BETA, help="beta of Eq. 2")
     m.add_argument("--drops", default=None, metavar="DROPS.csv",
                    help="initial-pattern drop heights (h0_over_lc or h0_mm): fit mu, sigma jointly with alpha~")
     m.add_argument("--drops-column", default=None, help="height column of --drops (default: h0_over_lc, h0_mm, ...)")
     m.add_argument("--drops-unit", default=None, help="unit of --drops-column: lc, m, mm, um")
-    m.add_argument("--mu", type=number(), default=None, help=f"mu of the initial log-normal, held fixed (default {stats.PAPER_MU}; not with --drops)")
-    m.add_argument("--sigma", type=positive, default=None, help=f"sigma of the initial log-normal, held fixed (default {stats.PAPER_SIGMA}; not with --drops)")
-    m.add_argument("--cut", type=positive, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
+    m.add_argument("--mu", type=log_median, default=None, help=f"mu of the initial log-normal, held fixed (default {stats.PAPER_MU}; not with --drops)")
+    m.add_argument("--sigma", type=log_sd, default=None, help=f"sigma of the initial log-normal, held fixed (default {stats.PAPER_SIGMA}; not with --drops)")
+    m.add_argument("--cut", type=cut, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")
     m.add_argument("--no-cut", action="store_true", help="no cut (the paper's plain Eq. 4)")
     m.add_argument("--level", type=level, default=0.95, help="confidence level of the intervals")
     m.add_argument("--model", choices=MODELS, default="robust",
                    help="robust: Eq. 4 with measurement error and contamination (regular); exact: Eq. 4 as in the paper")
-    m.add_argument("--measurement-error", type=number(0, stats.ERROR_CAP), default=None,
+    m.add_argument("--measurement-error", type=number(1e-4, stats.ERROR_CAP, low_open=False), default=None,
                    help="relative measurement error sigma_m held fixed (robust model; default: estimated)")
     m.add_argument("--contamination", type=number(0, stats.CONTAMINATION_CAP, low_open=False, high_open=True), default=stats.DEFAULT_CONTAMINATION,
                    help="contamination weight w held fixed (robust model)")
@@ -80,9 +83,22 @@ def _process(args):
     if args.g_eff is not None:
         g = args.g_eff
     elif args.omega2 is not None:
-        g = float(params.acceleration_jump(args.R, args.omega1, args.omega2))
+        with np.errstate(over="ignore"):  # an overflow is refused by name below
+            g = float(params.acceleration_jump(args.R, args.omega1, args.omega2))
     else:
         g = None
+    return check_process(args, lc, g)
+
+
+def check_process(args, lc, g):
+    """(lc, g) when both are finite and positive, else a ValueError naming the options they come from:
+    finite options can still overflow (--omega2 1e308 squared) or underflow (--lc-mm 1e-308 in metres)."""
+    if not (math.isfinite(lc) and lc > 0):
+        source = "--lc-mm" if args.lc_mm is not None else "--gamma, --rho, --R, --omega1"
+        raise ValueError(f"the capillary length from {source} is {lc:g} m, not a positive finite length")
+    if g is not None and not (math.isfinite(g) and g > 0):
+        source = "--g-eff" if args.g_eff is not None else "--R, --omega1, --omega2"
+        raise ValueError(f"the acceleration jump from {source} is {g:g} m/s^2, not a positive finite acceleration")
     return lc, g
 
 
@@ -143,6 +159,7 @@ def _summary(args, pf: PatternFit) -> dict:
         "contamination": getattr(fit, "contamination", None),
         "measurement_error_fixed": getattr(fit, "measurement_error_fixed", None),
     }
+    out["outliers"] = outliers(pf)
     G = pf.shear_modulus("eq3")
     if G is not None:
         out.update(G_Pa=G[0], G_low_Pa=G[1], G_high_Pa=G[2], G_bias_corrected_Pa=pf.shear_modulus_bias_corrected("eq3"))
@@ -192,6 +209,8 @@ def _table(r, fit) -> str:
                      f"log-likelihood {r['loglik']:.6g}{joint}")
     else:
         lines.append(f"KS statistic {r['ks_statistic']:.3g} (p = {r['ks_pvalue']:.3g}, optimistic: parameters fitted); log-likelihood {r['loglik']:.6g}{joint}")
+    if r["outliers"]:
+        lines.append(f"outliers (contamination posterior > 0.5, data rows from 1): {outlier_text(r['outliers'])}")
     if "G_Pa" not in r:
         lines.append("G needs the acceleration jump: pass --omega2 or --g-eff")
     return "\n".join(lines)

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+from pathlib import Path
 
 
 def number(low=None, high=None, *, low_open=True, high_open=False):
@@ -31,7 +33,8 @@ def number(low=None, high=None, *, low_open=True, high_open=False):
         below = low is not None and (v <= low if low_open else v < low)
         above = high is not None and (v >= high if high_open else v > high)
         if below or above:
-            what = "a positive finite number" if (low == 0 and low_open and high is None) else f"a number in {interval()}"
+            plain = (low == 0 and low_open and high is None) or (v <= 0 and low is not None and low > 0)
+            what = "a positive finite number" if plain else f"a number in {interval()}"
             raise argparse.ArgumentTypeError(f"must be {what}, got {text}")
         return v
 
@@ -40,5 +43,59 @@ def number(low=None, high=None, *, low_open=True, high_open=False):
 
 #: A length, density, speed, modulus ...: finite and > 0.
 positive = number(0)
-#: A confidence level: strictly between 0 and 1.
-level = number(0, 1, high_open=True)
+#: A confidence level in [0.5, 1): below one half an "interval" is narrower than the estimate's own
+#: uncertainty and its ends can leave the parameter's range (a negative alpha~ at 1e-8).
+level = number(0.5, 1, low_open=False, high_open=True)
+#: A relative measurement error (sd / value) in [1e-6, 1): at 1 and above a height could as well be zero or
+#: negative; below a millionth no height is measured and the weights 1/sd^2 overflow.
+relative_error = number(1e-6, 1, low_open=False, high_open=True)
+
+# Physical ranges: wide enough for any melt and spin coater, narrow enough that l_c, g_eff and G stay
+# finite numbers a fit can use (1e-308 or 1e308 under- or overflow on the way).
+#: melt density (kg/m^3): from a foam to the densest metal
+density = number(1.0, 1e5, low_open=False)
+#: surface tension (N/m): from a surfactant solution to a liquid metal
+surface_tension = number(1e-4, 10.0, low_open=False)
+#: cylinder radius (m)
+radius = number(1e-4, 100.0, low_open=False)
+#: rotation speed (rpm)
+speed = number(0, 1e6)
+#: capillary length (mm)
+capillary_length_mm = number(1e-4, 1e4, low_open=False)
+#: acceleration jump (m/s^2)
+acceleration = number(1e-6, 1e9, low_open=False)
+#: shear modulus (Pa): from the softest gel to steel
+modulus = number(1e-6, 1e12, low_open=False)
+#: mu of the log-normal of h0/l_c: the median drop between e^-5 and e^5 l_c
+log_median = number(-5.0, 5.0, low_open=False)
+#: sigma of the log-normal of log(h0/l_c)
+log_sd = number(1e-3, 5.0, low_open=False)
+#: the cut h0/l_c of the log-normal (the stability limit is 2.1528)
+cut = number(0.1, 10.0, low_open=False)
+#: alpha~ = rho g_eff l_c / G of a design target (the fits search 1e-3 to 60)
+alpha_tilde = number(1e-3, 1e3, low_open=False)
+#: a hair height (mm)
+height_mm = number(1e-6, 1e4, low_open=False)
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """True when a and b are one file: the same resolved path, or (both existing) the same inode (a hard link)."""
+    if a.resolve() == b.resolve():
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def require_output_apart(output, option, inputs):
+    """ValueError naming `option` when the output path is one of the `inputs` (an archive, a config) or lies
+    inside one of them that is a folder (a compared results folder): checked before anything is written,
+    so that no output replaces what it was made from."""
+    out = Path(output)
+    for source in map(Path, inputs):
+        if _same_file(out, source):
+            raise ValueError(f"{option} {output}: is the input {source}; writing there would replace it (choose another file)")
+        if source.is_dir() and out.resolve().is_relative_to(source.resolve()):
+            raise ValueError(f"{option} {output}: lies inside the compared folder {source}; writing there would change "
+                             "what is compared (choose a file outside it)")

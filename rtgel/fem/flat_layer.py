@@ -38,6 +38,17 @@ KH_COVERED = 3.0
 ALPHA_SEARCH_MAX = 1e3
 #: the most dofs the dense inertia count is asked to handle (its copies of K take ~4 n^2 doubles)
 MAX_DENSE_DOFS = 8000
+#: k_1 H of the cells the command handles: below 0.01 the cell is over 380 H wide and needs thousands of
+#: modes; above 500 alpha* ~ 2 kH passes ALPHA_SEARCH_MAX
+KH_RANGE = (0.01, 500.0)
+#: P2/P1 dofs per Rc H / maxh^2 of the layer's mesh: 10.8-15.8 measured from kH = 0.5 to 10 (maxh 0.05-0.4 H),
+#: so the estimate below is a lower bound and refuses no mesh the count could handle
+DOFS_PER_AREA = 10.0
+
+
+def estimated_dofs(X: float, H: float, maxh: float) -> float:
+    """A lower estimate of the layer mesh's dofs before meshing: DOFS_PER_AREA Rc H / maxh^2."""
+    return DOFS_PER_AREA * cell_radius(X, H) * H / maxh / maxh  # maxh**2 would underflow to 0 first
 
 
 # -- the formula (Mora et al. 2014) ------------------------------------------------------------------
@@ -218,6 +229,14 @@ def fem_threshold(X: float, H: float = 1.0, maxh: float | None = None, order: in
     mode is the n of the J0(k_n r) carrying most of the critical vector's surface u_z at that end.
     ValueError if the mesh has more than MAX_DENSE_DOFS dofs.
     """
+    if not KH_RANGE[0] <= X <= KH_RANGE[1]:
+        raise ValueError(f"kH = {X:g} is outside [{KH_RANGE[0]:g}, {KH_RANGE[1]:g}]: the cell would be {cell_radius(X, H):.3g} H wide"
+                         if X < KH_RANGE[0] else f"kH = {X:g} is outside [{KH_RANGE[0]:g}, {KH_RANGE[1]:g}]: its threshold "
+                         f"alpha* ~ 2 kH passes the search's {ALPHA_SEARCH_MAX:g}")
+    h = default_maxh(X, H) if maxh is None else float(maxh)
+    if (estimate := estimated_dofs(X, H, h)) > MAX_DENSE_DOFS:
+        raise ValueError(f"maxh = {h:.3g} H would mesh the cell (Rc = {cell_radius(X, H):.3g} H) with about {estimate:.3g} dofs, "
+                         f"beyond the dense inertia count's {MAX_DENSE_DOFS}: pass a larger maxh")
     problem, mesh = flat_layer_problem(X, H, maxh, order)
     if mesh["dofs"] > MAX_DENSE_DOFS:
         raise ValueError(f"{mesh['dofs']} dofs (maxh = {mesh['maxh']:.3g} H) exceed the dense inertia count's "

@@ -227,6 +227,7 @@ def _profile_interval(P, a_hat, l_hat, curv, level, bounds):
             a = a1 + (target - r1) * (a1 - a0) / (r1 - r0) if r1 != r0 else a1 + sign * se
             if (a - a_hat) * sign <= 0:  # a secant pointing back: step out instead
                 a = a1 + sign * se
+        a, r = pts[-1]  # the last point profiled, inside the bounds (a secant step past them is never taken)
         ends.append((float(a), bool(a == bound and r < target)))
     return ends
 
