@@ -228,3 +228,19 @@ def test_an_fem_family_short_of_the_cut_gives_no_fem_heights(tmp_path):
     code, out, _ = _run(["predict", "--G", "24.7", "--omega2", "700", "--fem", str(short), "--json"])
     r = json.loads(out)
     assert code == 0 and r["fem"] is None and "below the cut" in r["fem_note"] and r["heights_model"] == "eq3"
+
+
+@pytest.mark.slow
+def test_workflow_refuses_the_bound_as_fig4c_s_answer(tmp_path):
+    """fit.alpha_tilde_bounds [0.5, 1.0] on fig4c (true alpha~ 6.36). Before: exit 0 and alpha~ = 1 [0.333, 1] as the
+    result, no note. Now the fit_G job fails with the reason in words, and no G dataset or table is left."""
+    from conftest import run_snakemake, tiny_config
+
+    cfg = tiny_config()
+    cfg["fit"].update(use_fem=False, alpha_tilde_bounds=[0.5, 1.0])
+    target = "results/fits/G_synthetic_fig4c_vps8.nc"
+    proc = run_snakemake(tmp_path, cfg, target, check=False)
+    logs = "".join(p.read_text() for p in (tmp_path / "results" / "logs").glob("fit_G*"))
+    assert proc.returncode != 0 and not (tmp_path / target).exists()
+    assert not (tmp_path / "results/fits/G_synthetic_fig4c_vps8.csv").exists()
+    assert "upper search bound 1" in proc.stderr + proc.stdout + logs
