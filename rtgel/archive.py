@@ -19,6 +19,7 @@ import hashlib
 import io
 import json
 import platform
+import re
 import subprocess
 import tarfile
 import zlib
@@ -276,21 +277,16 @@ def _unique_keys(pairs):
     return dict(pairs)
 
 
+_JSON_STRING = re.compile(rb'"[^"\\]*(?:\\.[^"\\]*)*"')  # unrolled: no backtracking state per character
+_NOT_BRACKETS = bytes(c for c in range(256) if c not in b"[]{}")
+
+
 def _nesting_depth(data: bytes) -> int:
-    """The deepest nesting of arrays and objects in JSON text, outside strings (one linear pass)."""
-    depth = deepest = 0
-    in_string = escaped = False
-    for c in data.decode("utf-8", errors="replace"):
-        if in_string:
-            escaped, in_string = (False, True) if escaped else (c == "\\", c != '"')
-        elif c == '"':
-            in_string = True
-        elif c in "[{":
-            depth += 1
-            deepest = max(deepest, depth)
-        elif c in "]}":
-            depth -= 1
-    return deepest
+    """The deepest nesting of arrays and objects in JSON text, outside strings (linear: strings removed by a
+    regular expression, every byte but the brackets dropped, a cumulative sum of +1 / -1 over the rest)."""
+    brackets = np.frombuffer(_JSON_STRING.sub(b"", data).translate(None, _NOT_BRACKETS), dtype=np.uint8)
+    steps = np.where((brackets == ord("[")) | (brackets == ord("{")), 1, -1).astype(np.int32)
+    return int(np.cumsum(steps).max(initial=0))
 
 
 def parse_manifest(data: bytes, problems: list[str]):
