@@ -142,6 +142,15 @@ def test_fifo_given_as_archive_is_refused_not_waited_on(tmp_path, capsys):
     assert "is a FIFO (named pipe)" in capsys.readouterr().err
 
 
+def test_fifo_given_as_the_tolerance_config_is_refused(tmp_path, capsys):
+    """`compare --config FIFO` opened the FIFO and waited for a writer; now exit 2, named."""
+    fifo = tmp_path / "config.yaml"
+    os.mkfifo(fifo)
+    a = build(tmp_path)
+    assert main(["compare", str(a), str(a), "--config", str(fifo)]) == 2
+    assert "is a FIFO (named pipe); the config file must be a regular file" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize("what", ["fifo", "device", "directory"])
 def test_require_regular_file_refuses_what_cannot_be_read_to_its_end(tmp_path, what):
     """The one shared check (rtgel.measurements): a FIFO waits for a writer, /dev/zero never ends."""

@@ -230,17 +230,17 @@ def test_error_columns_and_units(tmp_path):
     assert d.drop.tolist() == ["row 1"]
 
 
-def test_unstretched_drops_are_refused_and_a_weak_stretch_leaves_the_interval_open(tmp_path):
+def test_unstretched_drops_are_refused_and_a_weak_stretch_too(tmp_path):
     """Reference: the likelihood itself: drops that are not longer than their h0 put no upper bound on G
     (lambda -> 1 as G -> inf), so there is no estimate (a named error, not a crash); a few drops stretched by
-    less than their error bound G from below only (the interval's high end is infinite, null in JSON)."""
+    less than their error bound G from below only: the interval's high end is the search's ceiling, not a
+    crossing, so the answer is refused too, with the lower bound on G in words (before: exit 0, G_high inf)."""
     short = write(tmp_path / "short.csv", "h0_mm,h_mm,omega2_rpm\n0.5,0.4,800\n0.6,0.55,900\n")
     code, _, err = cli("fit-drops", short, "--fem", FEM_FILE)
     assert code == 2 and "short.csv" in err and "no upper bound" in err
     weak = write(tmp_path / "weak.csv", "h0_mm,h_mm,omega2_rpm\n0.5,0.52,800\n0.6,0.5,900\n0.7,0.8,900\n")
-    code, out, _ = cli("fit-drops", weak, "--fem", FEM_FILE, "--json")
-    r = json.loads(out)
-    assert code == 0 and r["G_Pa"] > 0 and r["G_low_Pa"] < r["G_Pa"] and r["G_high_Pa"] is None
+    code, out, err = cli("fit-drops", weak, "--fem", FEM_FILE, "--json")
+    assert code == 2 and out == "" and "weak.csv" in err and "has no upper end (G >= " in err
 
 
 def test_shortened_drop_is_flagged(tmp_path):

@@ -44,7 +44,8 @@ class DropFit:
     """Maximum-likelihood G (Pa) of individual drops, its profile-likelihood interval and diagnostics.
 
     excluded, outliers, residuals: one dict per row (row numbered from 1, drop id); h0_fitted_over_lc: each
-    used drop's profiled true height; low_at_reach: the interval's low end is the FEM's reach, not a crossing.
+    used drop's profiled true height. Both interval ends are likelihood crossings (an interval reaching the
+    FEM's reach or without an upper end is refused: ``_require_bounded``).
     """
 
     G_Pa: float
@@ -56,7 +57,6 @@ class DropFit:
     n_drops_used: int
     chi2: float
     dof: int
-    low_at_reach: bool
     excluded: list
     outliers: list
     shortened_rows: list
@@ -262,10 +262,24 @@ def fit_drops(drops: Drops, surface, lc_m, rho_kg_per_m3, g_eff_m_per_s2, level=
     q = float(sps.chi2.ppf(level, 1))
     lg_lo, at_reach = _interval_end(prof, logG, chi2_min, q, -1, log_floor, log_ceiling)
     lg_hi, _ = _interval_end(prof, logG, chi2_min, q, +1, log_floor, log_ceiling)
+    _require_bounded(drops, surface, level, lg_lo, at_reach, lg_hi)
     _, rx, ry = prof.chi2(math.exp(logG), t_hat)
     residuals, outliers = _residual_rows(drops, keep, w0, rx, ry)
     n_obs = int(keep.sum() + w0.sum())
     return DropFit(
         math.exp(logG), math.exp(lg_lo), math.exp(lg_hi), level, surface.name, int(keep.sum()), prof.n_groups, chi2_min,
-        n_obs - prof.n_groups - 1, at_reach, excluded, outliers, drops.shortened_rows, residuals, t_hat.tolist(),
+        n_obs - prof.n_groups - 1, excluded, outliers, drops.shortened_rows, residuals, t_hat.tolist(),
     )
+
+
+def _require_bounded(drops, surface, level, lg_lo, at_reach, lg_hi):
+    """ValueError naming the file when the interval of G reaches a search bound: the drops did not bound G there,
+    the bound did (an interval end that is a bound is no likelihood crossing, and a G beside it no estimate)."""
+    if not math.isfinite(lg_hi):
+        raise ValueError(f"{drops.path}: the {level:g} interval of G has no upper end (G >= {math.exp(lg_lo):.4g} Pa only): "
+                         "the drops' stretches lie within their errors of no stretch at all, so any stiffer gel explains them "
+                         "as well; smaller errors (h_err columns, --rel-err) or faster speed steps are needed")
+    if at_reach:
+        raise ValueError(f"{drops.path}: the {level:g} interval of G reaches the {surface.name} model's stable reach "
+                         f"(G = {math.exp(lg_lo):.4g} Pa, the softest gel that keeps every used drop within the converged FEM "
+                         "points): the drops do not bound G from below; slower speed steps, or an FEM family computed further, are needed")

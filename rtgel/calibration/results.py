@@ -34,7 +34,7 @@ def is_synthetic(path) -> bool:
 def fit_record(drops: Drops, fit: DropFit, lc_m, rho_kg_per_m3) -> dict:
     """The fit as plain values (the `fit-drops --json` object)."""
     return {"file": drops.path, "model": fit.model, "G_Pa": fit.G_Pa, "G_low_Pa": fit.G_low_Pa, "G_high_Pa": fit.G_high_Pa,
-            "level": fit.level, "low_end_at_fem_reach": fit.low_at_reach, "n_used": fit.n_used, "n_drops_used": fit.n_drops_used,
+            "level": fit.level, "n_used": fit.n_used, "n_drops_used": fit.n_drops_used,
             "n_rows": int(drops.h0.size), "chi2": fit.chi2, "dof": fit.dof, "lc_mm": lc_m * 1e3, "rho_kg_per_m3": rho_kg_per_m3,
             "excluded": fit.excluded, "outliers": fit.outliers, "shortened_rows": fit.shortened_rows, "residuals": fit.residuals}
 
@@ -77,7 +77,7 @@ def drop_fit_dataset(name, drops: Drops, fit: DropFit, lc_m, rho_kg_per_m3, g_ef
     attrs = {"title": f"Elastic modulus G from the stretched drops of {name} (paper Figs. 2B-C, 3)",
              "source": "maximum likelihood of the measured heights against the FEM lambda(alpha) surface (rtgel.calibration)",
              "dataset": name, "model": fit.model, "G_Pa": fit.G_Pa, "G_low_Pa": fit.G_low_Pa, "G_high_Pa": fit.G_high_Pa,
-             "level": fit.level, "low_end_at_fem_reach": str(fit.low_at_reach).lower(), "n_used": fit.n_used,
+             "level": fit.level, "n_used": fit.n_used,
              "n_drops_used": fit.n_drops_used, "chi2": fit.chi2, "dof": fit.dof, "lc_m": lc_m, "rho_kg_per_m3": rho_kg_per_m3,
              "excluded": "; ".join(f"row {e['row']} ({e['drop']}): {e['reason']}" for e in fit.excluded) or "none",
              "outliers": ", ".join(f"row {o['row']} ({o['drop']})" for o in fit.outliers) or "none",

@@ -73,6 +73,9 @@ def _config_tolerances(path) -> dict | None:
     the file if it cannot be read as a YAML mapping."""
     import yaml
 
+    from ..measurements import require_regular_file
+
+    require_regular_file(path, "config file")  # a FIFO would make open() wait for a writer
     try:
         with open(path) as f:
             cfg = yaml.safe_load(f)

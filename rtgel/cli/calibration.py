@@ -129,8 +129,7 @@ def fit_drops(args) -> dict:
 def _fit_table(r) -> str:
     pct = f"{100 * r['level']:g}%"
     lines = [f"{r['file']}: {r['n_used']} of {r['n_rows']} rows used ({r['n_drops_used']} drops), model {r['model']}, l_c = {r['lc_mm']:.4g} mm",
-             f"G = {r['G_Pa']:.4g} Pa, {pct} interval [{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}] Pa (profile likelihood, errors in h0 and h)"
-             + (" - low end at the FEM's stable reach" if r["low_end_at_fem_reach"] else ""),
+             f"G = {r['G_Pa']:.4g} Pa, {pct} interval [{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}] Pa (profile likelihood, errors in h0 and h)",
              f"chi2 = {r['chi2']:.4g} on {r['dof']} degrees of freedom"]
     for e in r["excluded"]:
         lines.append(f"left out: row {e['row']} ({e['drop']}): {e['reason']}")
