@@ -243,6 +243,19 @@ def test_unstretched_drops_are_refused_and_a_weak_stretch_too(tmp_path):
     assert code == 2 and out == "" and "weak.csv" in err and "has no upper end (G >= " in err
 
 
+def test_an_interval_of_G_at_the_fem_reach_is_refused(tmp_path):
+    """Reference: the FEM family computed only to alpha = 2: below the G that keeps every used drop within it the
+    likelihood cannot be evaluated, so an interval ending there ends at the family's reach, not at a crossing.
+    Before: exit 0 with the low end at the reach (a note in words only). Now exit 2, the reach's G in words."""
+    import xarray as xr
+
+    short = tmp_path / "alpha2.nc"
+    with xr.open_dataset(FEM_FILE) as ds:
+        ds.sel(alpha=slice(0, 2.0)).to_netcdf(short)
+    code, out, err = cli("fit-drops", SYNTHETIC, "--fem", short, "--rho", 1030)
+    assert code == 2 and out == "" and "interval of G reaches the fem model's stable reach (G = " in err
+
+
 def test_shortened_drop_is_flagged(tmp_path):
     """A row with h < h0 is kept (noise can do it) but named in the output."""
     path = write(tmp_path / "d.csv", "h0_over_lc,h_over_lc\n1.0,1.3\n1.5,1.45\n0.8,1.0\n")
@@ -424,9 +437,13 @@ def test_stretched_drops_are_planned_and_the_default_run_is_not(tmp_path):
 def test_workflow_fits_a_declared_stretched_drop_set(tmp_path):
     """Against the rule contract (results/fits/G_drops_<name>.nc, summary rows, Fig. 3), on the tiny config's coarse
     FEM family (h0/l_c 0.5, 1; alpha <= 2): the few small drops it covers are fitted, the others left out and listed.
-    G itself is not checked here: a reach of alpha <= 2 leaves out the drops stretched most, which biases G up
-    (379 Pa); the full family's recovery of 224 Pa is test_synthetic_drop_set_recovers_G."""
-    run_snakemake(tmp_path, _stretched(tmp_path), "results/fits/G_drops_steps.nc", "results/figures/lambda_alpha.png")
+    Only the steps up to 800 rpm: with the faster ones the interval of G reaches the family's reach and is refused
+    (test_an_interval_of_G_at_the_fem_reach_is_refused). G itself is not checked here: a reach of alpha <= 2 leaves
+    out the drops stretched most, which biases G; the full family's recovery of 224 Pa is
+    test_synthetic_drop_set_recovers_G."""
+    lines = SYNTHETIC.read_text().splitlines()
+    slow = [ln for ln in lines if ln.startswith(("#", "drop")) or int(ln.split(",")[1]) <= 800]
+    run_snakemake(tmp_path, _stretched(tmp_path, "\n".join(slow) + "\n"), "results/fits/G_drops_steps.nc", "results/figures/lambda_alpha.png")
     ds = read_dataset(tmp_path / "results/fits/G_drops_steps.nc")
     a = ds.attrs
     assert a["generating_rule"] == "fit_G_drops" and a["synthetic"] == "true" and a["model"] == "fem"

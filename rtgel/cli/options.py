@@ -3,7 +3,12 @@
 A type that raises ``argparse.ArgumentTypeError`` makes argparse print the usage and
 ``error: argument --lc-mm: must be a positive finite number, got -0.4`` and exit with code 2, the
 code of every other bad usage. NaN passes every comparison-based check (each comparison is false),
-so each type tests finiteness first.
+so each type tests finiteness first. Each physical quantity has a range that means something (a
+confidence level in [0.5, 1), a density of 1 to 1e5 kg/m^3, ...): a finite but absurd value (1e-308,
+1e308) would otherwise under- or overflow in l_c, g_eff or G and come out as a result.
+
+``require_output_apart``: an output option that names one of the command's inputs, or a path inside
+an input folder, is refused before anything is written.
 """
 
 from __future__ import annotations
@@ -41,8 +46,6 @@ def number(low=None, high=None, *, low_open=True, high_open=False):
     return parse
 
 
-#: A length, density, speed, modulus ...: finite and > 0.
-positive = number(0)
 #: A confidence level in [0.5, 1): below one half an "interval" is narrower than the estimate's own
 #: uncertainty and its ends can leave the parameter's range (a negative alpha~ at 1e-8).
 level = number(0.5, 1, low_open=False, high_open=True)
