@@ -10,6 +10,7 @@ always means a finished comparison that found differences.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -75,7 +76,8 @@ def _config_tolerances(path) -> dict | None:
 
     from ..measurements import require_regular_file
 
-    require_regular_file(path, "config file")  # a FIFO would make open() wait for a writer
+    if Path(path) != Path(os.devnull):  # /dev/null (no tolerances) is empty at once; a FIFO would wait for a writer
+        require_regular_file(path, "config file")
     try:
         with open(path) as f:
             cfg = yaml.safe_load(f)
