@@ -214,6 +214,23 @@ def test_the_issues_options_are_refused_by_name(argv, words):
     assert code == 2 and words in err and "Traceback" not in err
 
 
+@pytest.mark.parametrize("members, words", [
+    ([9], "needs at least two drops and two alphas"),
+    ([7, 8, 9], "smallest drop is h0/l_c = 2, above 0.408, the 0.5% quantile of the drops"),
+])
+def test_an_fem_family_that_cannot_interpolate_or_misses_the_small_drops_is_refused(tmp_path, members, words):
+    """One drop (before: IndexError traceback) or a family from h0/l_c = 2 up (before: the small drops took the
+    stretch of the smallest member, a mode of 1.1 mm above a median of 0.49 mm). The reference: the drops'
+    log-normal LN(0.034, 0.36) has its 0.5% quantile at 0.408 l_c."""
+    import xarray as xr
+
+    path = tmp_path / "family.nc"
+    with xr.open_dataset(FEM) as ds:
+        ds.isel(h0_over_lc=members).to_netcdf(path)
+    code, _, err = _run(["predict", "--G", "24.7", "--target-alpha-tilde", "1.5", "--fem", str(path)])
+    assert code == 2 and words in err and "Traceback" not in err
+
+
 def test_an_fem_family_short_of_the_cut_gives_no_fem_heights(tmp_path):
     """predict with an FEM family whose largest drop is h0/l_c = 1 (below the cut 2.1528): the larger drops have
     no FEM stretch. Before: exit 0 with FEM heights of the clamped surface (or NaN), no note. Now the target is

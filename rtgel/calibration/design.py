@@ -35,15 +35,24 @@ def hair_summary(alpha_tilde, surface, lc_m, mu=stats.PAPER_MU, sigma=stats.PAPE
     return out if all(np.isfinite(v) and v > 0 for v in out.values()) else None
 
 
-def coverage_problem(surface, cut):
-    """Why the surface cannot give the heights of drops up to the cut (None if it can): an FEM family whose
-    largest drop lies below the cut would stand in for the larger drops with its largest (clamped)."""
+#: Fraction of the drops below the FEM family's smallest drop that a design may leave to its smallest (clamped).
+UNCOVERED_FRACTION = 0.005
+
+
+def coverage_problem(surface, cut, mu=stats.PAPER_MU, sigma=stats.PAPER_SIGMA):
+    """Why the surface cannot give the heights of the drops LN(mu, sigma) up to the cut (None if it can): an FEM
+    family whose largest drop lies below the cut, or whose smallest lies above the drops' 0.5% quantile, would
+    stand in for the drops beyond it with its end member (the surface clamps heights to its range)."""
     if surface.name != "fem":  # Eq. 3 has a beta for every drop (the shapes' end one beyond them)
         return None
-    top = surface.h0_range[1]
+    low, top = surface.h0_range
     if top < cut * (1 - 1e-3):
         return (f"the FEM family's largest drop is h0/l_c = {top:.4g}, below the cut {cut:.5g}: it has no stretch for the "
                 "larger drops of the pattern")
+    q = float(stats.TruncatedLogNormal(mu, sigma, cut).ppf(UNCOVERED_FRACTION))
+    if low > q:
+        return (f"the FEM family's smallest drop is h0/l_c = {low:.4g}, above {q:.3g}, the {100 * UNCOVERED_FRACTION:g}% "
+                "quantile of the drops: it has no stretch for the smaller drops of the pattern")
     return None
 
 
@@ -63,7 +72,7 @@ def predict(G_Pa, experiment: params.Experiment, fem=None, beta=model.PAPER_BETA
     out.update(out["eq3"], heights_model="eq3")
     if fem is not None:
         out["fem_max_alpha_tilde"] = fem.max_alpha_tilde(cut)
-        problem = coverage_problem(fem, cut) or (fem.beyond_reach(a_t, cut) if a_t > fem.max_alpha_tilde(cut) else None)
+        problem = coverage_problem(fem, cut, mu, sigma) or (fem.beyond_reach(a_t, cut) if a_t > fem.max_alpha_tilde(cut) else None)
         out["fem"] = None if problem else hair_summary(a_t, fem, lc, mu, sigma, cut)
         if out["fem"] is None:
             problem = problem or f"the FEM surface gives no finite hair heights at alpha~ = {a_t:.4g}"
@@ -92,7 +101,7 @@ def omega2_for_target(G_Pa, experiment: params.Experiment, surface, alpha_tilde=
     """Inverse design: (Omega2 in rpm, alpha~) giving a target alpha~ or median hair height (mm) at G; a
     ValueError with the reason where the target is beyond the surface's reach."""
     reach = surface.max_alpha_tilde(cut)
-    if problem := coverage_problem(surface, cut):
+    if problem := coverage_problem(surface, cut, mu, sigma):
         raise ValueError(problem)
     if median_h_mm is not None:
         alpha_tilde = _alpha_tilde_for_median(surface, experiment.lc_m, median_h_mm, reach, mu, sigma, cut)

@@ -37,6 +37,9 @@ class FemSurface:
 
     def __init__(self, h0_over_lc, alpha, lam):
         h0, alpha, lam = (np.asarray(v, dtype=float) for v in (h0_over_lc, alpha, lam))
+        if h0.size < 2 or alpha.size < 2:
+            raise ValueError(f"an FEM family needs at least two drops and two alphas to interpolate between, got "
+                             f"{h0.size} drop{'s' * (h0.size != 1)} and {alpha.size} alpha{'s' * (alpha.size != 1)}")
         order = np.argsort(h0)
         self.h0, lam = h0[order], lam[order]
         curves, alpha_max = zip(*(self._along_alpha(alpha, row) for row in lam))
@@ -74,8 +77,12 @@ class FemSurface:
 
     @classmethod
     def from_file(cls, path):
-        """The surface of a FEM family dataset (results/fem/lambda_alpha.nc: stretch and status)."""
-        return cls(*stats.fem_stretch_table(read_dataset(path)))
+        """The surface of a FEM family dataset (results/fem/lambda_alpha.nc: stretch and status); a ValueError
+        naming the file if it holds no surface."""
+        try:
+            return cls(*stats.fem_stretch_table(read_dataset(path)))
+        except ValueError as exc:
+            raise ValueError(f"{path}: {exc}") from None
 
     @property
     def h0_range(self):
