@@ -10,12 +10,14 @@ always means a finished comparison that found differences.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
 from ..archive import ArchiveError, verify_archive
 from ..compare import DEFAULT_ATOL, DEFAULT_RTOL, Tolerances, check_tolerance, compare
 from ..datasets import atomic_path
+from .options import require_output_apart
 
 EXIT_OK, EXIT_DIFFERENT, EXIT_ERROR = 0, 1, 2
 VERIFY_HELP = "check an archive's checksums and manifest"
@@ -72,6 +74,10 @@ def _config_tolerances(path) -> dict | None:
     the file if it cannot be read as a YAML mapping."""
     import yaml
 
+    from ..measurements import require_regular_file
+
+    if Path(path) != Path(os.devnull):  # /dev/null (no tolerances) is empty at once; a FIFO would wait for a writer
+        require_regular_file(path, "config file")
     try:
         with open(path) as f:
             cfg = yaml.safe_load(f)
@@ -102,6 +108,8 @@ def run_compare(args) -> int:
     """Compare `args.a` with `args.b`: exit 0 if they agree within tolerance, 1 if not, 2 if they
     could not be compared (whatever the reason: exit 1 must only ever mean "they differ")."""
     try:
+        if args.output:
+            require_output_apart(args.output, "-o", inputs=[args.a, args.b] + ([args.config] if args.config else []))
         tol = _tolerances(args)
         rows, md, table = compare(args.a, args.b, tol)
     except (ArchiveError, OSError, ValueError) as exc:
