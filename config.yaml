@@ -62,7 +62,9 @@ shapes:
 # into results/synthetic/synthetic_*.csv, labelled synthetic in their names and metadata.
 synthetic:
   seed: 20210301                  # fixed seed: the same sets on every run
-  beta: 0.29                      # beta the hairs are stretched with (Eq. 2, the paper's value)
+  hair_model: eq3                 # what stretches the patterns' drops into hairs: eq3 (Eq. 3 with beta, as the paper)
+                                  # or fem (the FEM surface of results/fem/lambda_alpha.nc, within its valid points)
+  beta: 0.29                      # beta the hairs are stretched with (Eq. 2, the paper's value; hair_model eq3)
   cut_at_stability_limit: true    # drops above the stability limit (shapes: h0 ~ 2.15 l_c) drip
   initial:                        # Fig. 4A: n = 754 VPS-8 drops at Omega1 = 400 rpm
     n: 754
@@ -72,6 +74,16 @@ synthetic:
     fig4b_vps8: {alpha_tilde: 1.93, G_Pa: 41.5, n: 380}
     fig4c_vps8: {alpha_tilde: 6.36, G_Pa: 24.7, n: 380}
     fig4d_vps8: {alpha_tilde: 9.21, G_Pa: 54.9, n: 380}
+
+# How far Eq. 3 can be trusted for G (beyond the paper; rule eq3_bias, figure eq3_bias, run when fit.use_fem):
+# patterns drawn from the FEM surface (synthetic.initial's log-normal and cut), fitted with Eq. 3 and with the
+# FEM surface (fit.model and its settings; mu, sigma held at their true values), docs/physics.md#trust-in-eq-3.
+eq3_bias:
+  n: [380, 3040]                  # hairs per pattern: the paper's n and a larger one
+  alpha_tilde_min: 1.0            # the alpha~ grid runs from here to just inside the FEM surface's end
+  n_alpha_tilde: 5                # grid points
+  seeds: 3                        # patterns per (n, alpha~); the study's CPU time is ~0.45 s per pattern
+  seed: 20261216                  # root of every pattern's generator
 
 # Maximum-likelihood fits (Eq. 4): beta, the initial log-normal and G per stretched pattern.
 fit:

@@ -35,24 +35,48 @@ def process_numbers(exp):
     return e.lc_m, (e.g_eff_m_per_s2 if e.omega2_rpm else None), float(e.rho_kg_per_m3)
 
 
-def synthetic_sets(cfg, cut):
+def synthetic_sets(cfg, cut, fem=None):
     """The synthetic drop set and hair patterns of the `synthetic` config section.
 
     Drops ~ LN(mu, sigma) cut at `cut` (or not); each pattern's hairs are fresh drops of the same law
-    stretched by Eq. 3 with the configured beta and alpha~. One generator seeded with cfg["seed"] draws
-    the sets in a fixed order (initial, then patterns in config order). Returns {name: (heights, meta)}.
+    stretched by cfg["hair_model"] (absent: eq3): Eq. 3 with the configured beta, or the FEM surface of
+    the FEM family dataset `fem` (``hair_transform``), at the pattern's alpha~. One generator seeded with
+    cfg["seed"] draws the sets in a fixed order (initial, then patterns in config order), so both models
+    stretch the same drops. Returns {name: (heights, meta)}.
     """
     rng = np.random.default_rng(cfg["seed"])
     c = cut if cfg["cut_at_stability_limit"] else None
     ini = cfg["initial"]
     drops = stats.TruncatedLogNormal(ini["mu"], ini["sigma"], c)
+    transform, stretch = hair_transform(cfg, c, fem)
     common = {"synthetic": "true", "note": SYNTHETIC_NOTE, "seed": cfg["seed"], "mu": ini["mu"], "sigma": ini["sigma"], "cut_h0_over_lc": "none" if c is None else c}
     out = {"synthetic_initial": (drops.rvs(ini["n"], rng), dict(common, kind="drops", n=ini["n"]))}
     for name, pat in cfg["patterns"].items():
-        d = stats.HairDistribution(pat["alpha_tilde"], beta=cfg["beta"], mu=ini["mu"], sigma=ini["sigma"], cut=c)
-        meta = dict(common, kind="hairs", n=pat["n"], experiment=name, alpha_tilde=pat["alpha_tilde"], G_Pa=pat["G_Pa"], beta=cfg["beta"])
+        if pat["alpha_tilde"] > transform.max_alpha_tilde(c):
+            raise ValueError(f"config: synthetic.patterns.{name}.alpha_tilde = {pat['alpha_tilde']:g} is beyond the FEM surface's end, alpha~ = "
+                             f"{transform.max_alpha_tilde(c):.4g} (synthetic.hair_model is fem: every drop below the cut must stay within the "
+                             "FEM curves' valid points); use hair_model eq3 or a smaller alpha~")
+        d = stats.HairDistribution(pat["alpha_tilde"], mu=ini["mu"], sigma=ini["sigma"], cut=c, transform=transform)
+        meta = dict(common, kind="hairs", n=pat["n"], experiment=name, alpha_tilde=pat["alpha_tilde"], G_Pa=pat["G_Pa"], **stretch)
         out[f"synthetic_{name}"] = (d.rvs(pat["n"], rng), meta)
     return out
+
+
+def hair_transform(cfg, cut, fem=None):
+    """(transform, its metadata) that stretches the synthetic patterns (synthetic.hair_model, absent: eq3).
+
+    eq3: Eq. 3 with synthetic.beta (metadata: beta, as before hair_model existed, so the paper's sets are
+    unchanged to the byte); fem: the FEM surface of `fem`, not continued past its valid points.
+    """
+    model = cfg.get("hair_model", "eq3")
+    if model == "eq3":
+        return stats.Eq3Transform(cfg["beta"]), {"beta": cfg["beta"]}
+    if model != "fem":
+        raise ValueError(f"config: synthetic.hair_model must be eq3 or fem, got {model!r}")
+    if fem is None:
+        raise ValueError("config: synthetic.hair_model is fem but no FEM family dataset (results/fem/lambda_alpha.nc) was given")
+    surface = stats.SurfaceTransform(*stats.fem_stretch_table(fem))
+    return surface, {"hair_model": "fem", "fem_alpha_tilde_end": round(float(surface.max_alpha_tilde(cut)), 6)}
 
 
 def heights_dataset(h, meta, name):

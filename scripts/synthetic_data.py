@@ -8,7 +8,7 @@ from rtgel.measurements import write_heights
 
 cfg = snakemake.params.synthetic
 cut = float(read_dataset(snakemake.input.shapes).attrs["stability_limit_h0_over_lc"])
-sets = synthetic_sets(cfg, cut)
+sets = synthetic_sets(cfg, cut, read_dataset(snakemake.input.fem[0]) if snakemake.input.fem else None)
 groups = {}
 for path in snakemake.output.csv:
     name = path.rsplit("/", 1)[-1][: -len(".csv")]

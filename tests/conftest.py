@@ -35,6 +35,8 @@ def tiny_config() -> dict:
         cfg["fem"]["mesh"].update(maxh_rel=0.3, maxh_max=0.4, refine_foot=0.5, refine_tip=0.5)
         cfg["fem"].update(alpha_max=2.0, alpha_step=0.5, save_alpha=[2.0])
         cfg["fit"]["fem_alpha_range"] = [0.0, 2.0]
+    if "eq3_bias" in cfg:  # two small patterns below the tiny FEM surface's end (alpha~ ~ 0.9)
+        cfg["eq3_bias"].update(n=[100], alpha_tilde_min=0.3, n_alpha_tilde=2, seeds=1)
     if "fem3d" in cfg:  # one drop, one step, a coarse wedge: seconds
         cfg["fem3d"].update(h0_over_lc=[1.0], alpha_max=1.0, alpha_step=1.0)
         cfg["fem3d"]["mesh"] = dict(h_drop_rel=0.3, h_min=0.1, h_max=0.4, h_film=0.6)

@@ -16,7 +16,7 @@ import pytest
 from scipy import stats as sps
 
 from conftest import run_snakemake, tiny_config
-from rtgel import params, pendant
+from rtgel import params, pendant, stats
 from rtgel.datasets import read_dataset
 
 pytestmark = [pytest.mark.workflow, pytest.mark.slow]
@@ -32,6 +32,7 @@ WIDTH_COLUMNS = {
     "hairs": 2.0 / 1.3,
     "evolution": 1.0,
     "fem_vs_model": 1.0,
+    "eq3_bias": 1.0,
 }
 
 
@@ -171,6 +172,24 @@ def test_fem_vs_model_curves_are_the_two_fits(rendered):
     for key in ("eq3", "fem"):
         t = fig[fig.curve == f"model_{key}"]
         assert np.allclose(t.y, ds[f"pdf_{key}"], equal_nan=True)
+
+
+def test_eq3_bias_figure_draws_the_study_and_the_study_ends_with_the_surface(rendered):
+    """The figure's table is the dataset's means over seeds; the study's grid ends 2% inside the end of the
+    FEM surface the run computed (recomputed here from lambda_alpha.nc), and every pattern is fitted
+    both ways."""
+    tmp, cfg = rendered
+    fig = pd.read_csv(tmp / "results/figures/eq3_bias.csv")
+    ds = read_dataset(tmp / "results/fits/eq3_bias.nc")
+    for key in ("eq3", "fem"):
+        t = fig[fig.fit == key]
+        assert np.allclose(t.G_fit_over_G_true_mean, ds[f"G_fit_over_G_true_{key}_mean"].values.ravel(), equal_nan=True)
+        assert list(t.alpha_tilde) == pytest.approx(list(ds.alpha_tilde.values) * ds.n_hairs.size)
+    surface = stats.SurfaceTransform(*stats.fem_stretch_table(read_dataset(tmp / "results/fem/lambda_alpha.nc")))
+    cut = float(read_dataset(tmp / "results/shapes/shapes.nc").attrs["stability_limit_h0_over_lc"])
+    assert ds.alpha_tilde.values[-1] == pytest.approx(0.98 * surface.max_alpha_tilde(cut))
+    assert ds.alpha_tilde.values[0] == cfg["eq3_bias"]["alpha_tilde_min"]
+    assert ds["G_fit_over_G_true_eq3"].shape == (len(cfg["eq3_bias"]["n"]), cfg["eq3_bias"]["n_alpha_tilde"], cfg["eq3_bias"]["seeds"])
 
 
 def test_a_plotting_change_reruns_only_that_figure(rendered):

@@ -117,7 +117,7 @@ FIGURE_NAMES = [
     "evolution",
 ]
 if config["fit"]["use_fem"]:
-    FIGURE_NAMES.append("fem_vs_model")
+    FIGURE_NAMES += ["fem_vs_model", "eq3_bias"]
 
 
 def figure_targets():

@@ -124,3 +124,16 @@ rule figure_fem_vs_model:
         plotting=figure_plotting("fem_vs_model"),
     script:
         "../../scripts/figure_fem_vs_model.py"
+
+
+rule figure_eq3_bias:
+    input:
+        study=f"{FITS}/eq3_bias.nc",
+    output:
+        **figure_outputs("eq3_bias"),
+    log:
+        f"{LOGS}/figure_eq3_bias.log",
+    params:
+        plotting=figure_plotting("eq3_bias"),
+    script:
+        "../../scripts/figure_eq3_bias.py"

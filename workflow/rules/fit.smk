@@ -9,9 +9,11 @@ wildcard_constraints:
     stretched="[A-Za-z0-9][A-Za-z0-9_-]*",
 
 
+# synthetic.hair_model fem stretches the patterns with the FEM surface, so they wait for the FEM stage.
 rule synthetic_data:
     input:
         shapes=SHAPES,
+        fem=[FEM_DATASET] if config["synthetic"]["hair_model"] == "fem" else [],
     output:
         csv=expand(
             f"{SYNTHETIC}/synthetic_{{name}}.csv",
@@ -114,3 +116,22 @@ rule fit_summary:
         f"{LOGS}/fit_summary.log",
     script:
         "../../scripts/fit_summary.py"
+
+
+# How far Eq. 3 can be trusted for G: FEM-surface patterns over alpha~ up to the surface's end, fitted with
+# Eq. 3 and the FEM surface in one process (rtgel.eq3_bias; config eq3_bias, the fit settings of fit).
+rule eq3_bias:
+    input:
+        shapes=SHAPES,
+        beta=f"{FITS}/beta.nc",
+        fem=FEM_DATASET,
+    output:
+        f"{FITS}/eq3_bias.nc",
+    log:
+        f"{LOGS}/eq3_bias.log",
+    params:
+        study=config["eq3_bias"],
+        synthetic=config["synthetic"],
+        fit=config["fit"],
+    script:
+        "../../scripts/eq3_bias.py"

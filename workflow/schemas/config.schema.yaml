@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: rtgel configuration (config.yaml). Units are in the key names.
 type: object
 additionalProperties: false
-required: [melts, cylinders_R_m, experiments, instability, shapes, synthetic, fit, measurements, plotting, archive, fem, figures]
+required: [melts, cylinders_R_m, experiments, instability, shapes, synthetic, eq3_bias, fit, measurements, plotting, archive, fem, figures]
 
 # Beyond JSON Schema: `increasing: true` marks an array that must be strictly increasing (rtgel.config_values
 # checks it, with integers that are ints and every number finite, which the schema's validator does not check).
@@ -74,9 +74,10 @@ properties:
   synthetic:
     type: object
     additionalProperties: false
-    required: [seed, beta, cut_at_stability_limit, initial, patterns]
+    required: [seed, hair_model, beta, cut_at_stability_limit, initial, patterns]
     properties:
       seed: {type: integer, minimum: 0}
+      hair_model: {enum: [eq3, fem]}
       beta: {type: number, exclusiveMinimum: 0, maximum: 1}
       cut_at_stability_limit: {type: boolean}
       initial:
@@ -98,6 +99,21 @@ properties:
             alpha_tilde: {type: number, exclusiveMinimum: 0, maximum: 50}
             G_Pa: {$ref: "#/$defs/positive"}
             n: {type: integer, minimum: 2}
+
+  eq3_bias:
+    type: object
+    additionalProperties: false
+    required: [n, alpha_tilde_min, n_alpha_tilde, seeds, seed]
+    properties:
+      n:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 20}
+      alpha_tilde_min: {type: number, exclusiveMinimum: 0, maximum: 50}
+      n_alpha_tilde: {type: integer, minimum: 2}
+      seeds: {type: integer, minimum: 1}
+      seed: {type: integer, minimum: 0}
 
   fit:
     type: object
