@@ -264,3 +264,16 @@ def test_dry_run_stops_at_start_up_naming_the_key(tmp_path, edit, words):
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0 and all(w in out for w in words), out[-2000:]
     assert not (tmp_path / "results").exists()
+
+
+@pytest.mark.parametrize("path, value, words", [
+    (("synthetic", "hair_model"), "fe", ["'fe' is not one of ['eq3', 'fem']"]),
+    (("eq3_bias", "seeds"), 0, ["0 is less than the minimum of 1"]),
+    (("eq3_bias", "n"), [380, 380], ["non-unique"]),
+    (("eq3_bias", "n_alpha_tilde"), 1, ["1 is less than the minimum of 2"]),
+    (("eq3_bias", "alpha_tilde_min"), 0.0, ["less than or equal to the minimum of 0"]),
+])
+def test_bad_eq3_bias_and_hair_model_settings_are_refused_naming_the_key(path, value, words):
+    """The Eq. 3 study's grid and draws, and the synthetic hair model, stop at start-up, not in the job."""
+    msg = refusal(edited(path, value))
+    assert named(msg, path) and all(w in msg for w in words), msg

@@ -9,6 +9,8 @@ unbiased within its sampling spread and its intervals cover at about the nominal
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -131,3 +133,19 @@ def test_hair_model_fem_refuses_a_pattern_beyond_the_surface_and_a_missing_surfa
         synthetic_sets(syn, CUT, eq3_surface())
     with pytest.raises(ValueError, match="synthetic.hair_model is fem but no FEM family dataset"):
         synthetic_sets(syn, CUT)
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_hair_model_fem_makes_the_synthetic_sets_wait_for_the_fem_stage(tmp_path, tiny):
+    """With hair_model fem the synthetic sets read lambda_alpha.nc, so a dry run of them schedules the FEM
+    jobs; with eq3 (the default) they need only the shapes."""
+    from conftest import run_snakemake
+
+    def jobs(cfg):
+        out = run_snakemake(tmp_path, cfg, "-n", "results/synthetic/synthetic.nc").stdout
+        return set(re.findall(r"^(\w+)\s+\d+$", out.split("Job stats:")[1], flags=re.M)) - {"total"}
+
+    assert jobs(tiny) == {"shapes", "synthetic_data"}
+    tiny["synthetic"]["hair_model"] = "fem"
+    assert {"fem", "fem_collect", "synthetic_data"} <= jobs(tiny)
