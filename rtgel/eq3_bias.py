@@ -36,6 +36,9 @@ _NO_ESTIMATE_REASON = {
     "fem": "the FEM-surface estimate pressed against the surface's end (the pattern needs the surface beyond its valid points)",
 }
 
+#: Where the FEM fit's interval ends: not always a likelihood crossing.
+_CUT_AT_END = {"fem": "; where it equals the global attribute alpha_tilde_end the interval is cut at the surface's end, not a likelihood crossing"}
+
 
 @dataclass(frozen=True)
 class BiasStudy:
@@ -43,8 +46,8 @@ class BiasStudy:
 
     sample_sizes: hairs per pattern (the paper's n = 380 and a larger one); n_alpha_tilde: grid points
     from alpha_tilde_min to the surface's end; seeds: patterns per (n, alpha~); seed: the root of every
-    pattern's generator, ``default_rng([seed, n, i_alpha, i_seed])``, so each pattern stays the same
-    when the grid or the other sizes change.
+    pattern's generator, ``default_rng([seed, n, i_alpha, i_seed])``, so a pattern's drops depend on its
+    own indices only, not on the other sizes.
     """
 
     sample_sizes: tuple[int, ...] = (380, 3040)
@@ -154,7 +157,7 @@ def _fit_variables(key, alpha_tilde, out, level):
     return {
         f"alpha_tilde_fit_{key}": _var(P, fit[0], "1", f"fitted alpha~ ({label})", comment=nan),
         f"alpha_tilde_fit_{key}_low": _var(P, fit[1], "1", f"{level:g} interval of alpha~, low ({label})", comment=nan),
-        f"alpha_tilde_fit_{key}_high": _var(P, fit[2], "1", f"{level:g} interval of alpha~, high ({label})", comment=nan),
+        f"alpha_tilde_fit_{key}_high": _var(P, fit[2], "1", f"{level:g} interval of alpha~, high ({label})", comment=nan + _CUT_AT_END.get(key, "")),
         f"G_fit_over_G_true_{key}": _var(P, s["ratio"], "1", f"G_fit / G_true = alpha~_true / alpha~_fit ({label})", comment=nan),
         f"G_fit_over_G_true_{key}_low": _var(P, s["ratio_low"], "1", f"{level:g} interval of G_fit / G_true, low ({label})", comment=nan),
         f"G_fit_over_G_true_{key}_high": _var(P, s["ratio_high"], "1", f"{level:g} interval of G_fit / G_true, high ({label})", comment=nan),
@@ -189,8 +192,8 @@ def _trust_summary(alpha_tilde, mean, sample_sizes):
         for tol in TOLERANCES:
             c = tolerance_crossings(alpha_tilde, mean[i], tol)
             inside = np.abs(mean[i] - 1.0) <= tol
-            where = ", ".join(f"{a:.3g}" for a in c) if c.size else "nowhere on the grid"
-            parts.append(f"n = {n}, +-{tol:.0%}: crosses at alpha~ = {where} (within at {int(inside.sum())} of {inside.size} grid points)")
+            where = "crosses at alpha~ = " + ", ".join(f"{a:.3g}" for a in c) if c.size else "no crossing on the grid"
+            parts.append(f"n = {n}, +-{tol:.0%}: {where} (within at {int(inside.sum())} of {inside.size} grid points)")
     return "; ".join(parts)
 
 

@@ -94,22 +94,26 @@ def test_eq3_fit_of_a_beta_prime_surface_gives_G_ratio_beta_over_beta_prime():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("fit_model", ["exact", "robust"])
-def test_eq3_drawn_patterns_fitted_with_eq3_are_covered_at_the_nominal_rate(fit_model):
-    """Hairs drawn from Eq. 3 with the fits' beta and fitted with Eq. 3 (48 patterns at n = 380): the pooled
-    95% coverage within 0.85-1 (a binomial sd of 0.03), and the mean G_fit/G_true off 1 by less than the
-    sd of one pattern's ratio (both models carry a finite-n bias of about +4% in G at n = 380, the support
-    edge's, docs/physics.md#support-edge, against an sd of about 6%). The beta' surface's fit of the same
-    hairs reads them as stretched by beta': alpha~ in the ratio beta/beta', pattern by pattern."""
+@pytest.mark.parametrize("fit_model, drawn", [("exact", "eq3"), ("robust", "eq3"), ("robust", "surface")])
+def test_patterns_fitted_with_the_transform_they_were_drawn_with_are_covered_at_the_nominal_rate(fit_model, drawn):
+    """Hairs drawn from Eq. 3 with the fits' beta and fitted with Eq. 3, or drawn from the beta' surface and
+    fitted with it (48 patterns at n = 380): the pooled 95% coverage within 0.85-1 (a binomial sd of 0.03),
+    and the mean G_fit/G_true off 1 by less than the sd of one pattern's ratio (both models carry a
+    finite-n bias of about +4% in G at n = 380, the support edge's, docs/physics.md#support-edge, against
+    an sd of about 6%). The other fit of the same hairs finds alpha~ in the ratio of the betas, pattern by
+    pattern (identifiability)."""
     settings = BiasStudy(sample_sizes=(380,), n_alpha_tilde=2 if fit_model == "exact" else 6, alpha_tilde_min=1.5, seeds=24 if fit_model == "exact" else 8)
-    ds = study(eq3_surface(), settings, truth=stats.Eq3Transform(BETA), model_=fit_model)
-    ratio = ds["G_fit_over_G_true_eq3"].values.ravel()
+    truth = stats.Eq3Transform(BETA) if drawn == "eq3" else None
+    ds = study(eq3_surface(), settings, truth=truth, model_=fit_model)
+    own, other = ("eq3", "fem") if drawn == "eq3" else ("fem", "eq3")
+    ratio = ds[f"G_fit_over_G_true_{own}"].values.ravel()
     assert np.isfinite(ratio).all() and ratio.size == 48
     assert abs(ratio.mean() - 1.0) < ratio.std(ddof=1), (ratio.mean(), ratio.std(ddof=1))
-    covered = ds["covered_eq3"].values.ravel()
+    covered = ds[f"covered_{own}"].values.ravel()
     assert 0.85 <= covered.mean() <= 1.0, covered.mean()
-    paired = (ds["G_fit_over_G_true_fem"] / ds["G_fit_over_G_true_eq3"]).values.ravel()
-    np.testing.assert_allclose(paired, BETA_SURFACE / BETA, rtol=1e-3)
+    paired = (ds[f"G_fit_over_G_true_{other}"] / ds[f"G_fit_over_G_true_{own}"]).values.ravel()
+    beta_ratio = BETA_SURFACE / BETA if drawn == "eq3" else BETA / BETA_SURFACE
+    np.testing.assert_allclose(paired, beta_ratio, rtol=1e-3)
 
 
 def test_hair_model_fem_stretches_the_same_drops_with_the_surface():
