@@ -142,6 +142,14 @@ fem:
   # is not (stop_at_invalid: true). e.g. continuation: {stop_at_invalid: false}, newton: {max_iterations: 8}
   continuation: {}
   newton: {}
+  # Refinement inside the continuation (rtgel.fem.adapt, docs/physics.md#adaptive-refinement): between
+  # steps, the elements whose sampled det F leaves [1/j_threshold, j_threshold] (inside the validity band)
+  # and their neighbours are bisected, the state transferred exactly and re-solved at the same alpha.
+  adapt:
+    enabled: true
+    j_threshold: 1.25
+    max_refinements: 12                # per curve
+    max_dofs: 12000                    # no refinement from this many degrees of freedom on
   threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)
 
 # The 3D check of the axisymmetric cell (rtgel.fem3d, docs/physics.md#the-hexagonal-cell-in-3d): the

@@ -5,6 +5,7 @@ import time
 
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.config import element_from_config, settings_from_config
+from rtgel.fem.adapt import adapt_from_config
 from rtgel.fem.curves import alpha_grid, solve_drop
 from rtgel.pendant import select_shape
 
@@ -28,14 +29,16 @@ ds = solve_drop(
     threads=snakemake.threads,
     element=element,
     condense=condense,
+    adapt=adapt_from_config(cfg),
 )
 wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
 ds.attrs["shape_key"] = key
 ds.attrs["beta"] = beta
 logging.info(
     "%s: h0/l_c = %.6g, %s; %s at alpha %.4g, max alpha reached %g, limit alpha %s, %d factorisations, "
-    "%d elements; %.2f s wall, %.2f s CPU",
+    "%d elements and %d dofs after %d refinements; %.2f s wall, %.2f s CPU",
     key, h0, ds.attrs["message"], ds.attrs["stop_reason"], float(ds.alpha_stop), float(ds.max_alpha_reached),
-    float(ds.limit_alpha), int(ds.factorisations_total), int(ds.n_elements), wall, cpu,
+    float(ds.limit_alpha), int(ds.factorisations_total), int(ds.n_elements), int(ds.n_dofs), int(ds.n_refinements),
+    wall, cpu,
 )
 write_dataset(ds, snakemake.output[0], rule="fem", params={"fem": cfg, "key": key})

@@ -1,22 +1,15 @@
 """Load continuation of the neo-Hookean cell: lambda(alpha) from the stress-free drop (paper Figs. 2-3).
 
-Solver mechanics kept apart from the physics (rtgel.fem.neohooke): adaptive steps in alpha with a
-predictor (settings.predictor: quadratic extrapolation or the tangent), halving on failure and
-growth on easy steps, landing exactly on every requested alpha; where the curve rises steeply or
-passes a load maximum it switches to controlling a displacement (the tip's, or the load's
-work-conjugate one) with the bordered solve of rtgel.fem.newton, and back to load control on a
-gently rising branch. Every solved requested alpha is judged by rtgel.fem.validity (det F range,
-largest mean stress, tangent inertia: valid or not) and logged (logger rtgel.fem.continuation, one
-line: the FEM jobs' progress in their log files); the path stops at the first invalid point or
-loss of stability, and the tracker's verdict says why it ended.
-
-It is one module, near 500 lines, because its parts are one idea: the settings, the curve
-it records and the stepping class that fills it, each only meaningful with the others.
+Solver mechanics apart from the physics (rtgel.fem.neohooke): adaptive steps in alpha with a predictor,
+landing on every requested alpha; a controlled displacement (rtgel.fem.newton's bordered solve) where the
+curve rises steeply or passes a load maximum. Every solved requested alpha is judged and logged by
+rtgel.fem.validity; the path stops at the first invalid point or loss of stability, and its verdict says
+why. Between steps rtgel.fem.adapt may refine the mesh. One module near 500 lines: the settings, the
+curve and the stepping class that fills it are one idea, each only meaningful with the others.
 """
 
 from __future__ import annotations
 
-import logging
 import math
 import time
 from dataclasses import dataclass
@@ -24,9 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .validity import Tracker
-
-#: One line per solved requested alpha (the FEM jobs send it to their log file, for `tail -f`).
-log = logging.getLogger(__name__)
 
 #: Status codes of the curve points, written into the datasets (``flag_meanings`` spells them out).
 STATUS_CONVERGED = 0
@@ -119,6 +109,9 @@ class CurvePoint:
     #: negative eigenvalues of the tangent on the constraint (-1: not checked at this point)
     negative_eigenvalues: int = -1
     valid: bool = False
+    #: the mesh it was solved on (rtgel.fem.adapt): its dofs and the refinements before it (-1: not solved)
+    dofs: int = -1
+    refinements: int = -1
 
 
 @dataclass
@@ -176,6 +169,7 @@ class _Path:
         self.on_save = on_save
         self.limit_alpha = float("nan")
         self.alpha_max = 0.0  # largest load met along the path
+        self.refinements = 0  # of the mesh (rtgel.fem.adapt)
 
     @property
     def done(self):
@@ -189,28 +183,14 @@ class _Path:
         pb = self.problem
         p = self.points[self.i]
         p.status = STATUS_PAST_LIMIT if math.isfinite(self.limit_alpha) else STATUS_CONVERGED
-        p.stretch = pb.stretch()
-        p.tip_displacement = pb.tip_displacement()
-        p.edge_displacement = pb.edge_displacement()
-        p.newton_iterations = its
-        p.factorisations = pb.last_factorisations
-        p.residual = res
+        p.stretch, p.tip_displacement, p.edge_displacement = pb.stretch(), pb.tip_displacement(), pb.edge_displacement()
+        p.newton_iterations, p.factorisations, p.residual = its, pb.last_factorisations, res
         p.volume_change = pb.volume_change()
+        p.dofs, p.refinements = pb.gf.space.ndof, self.refinements
         self.tracker.point(p)
-        log_point(p)
         if self.on_save is not None and p.alpha in self.save:
             self.on_save(pb, p.alpha)
         self.i += 1
-
-
-def log_point(p: CurvePoint) -> None:
-    """The progress line of a solved point: its load, stretch and Newton work, the pointwise det F
-    range, the largest mean stress and whether the point is valid."""
-    log.info(
-        "alpha %g: lambda %.6g, %d Newton iterations, %d new factorisations, J [%.4g, %.4g], max sigma_m %.4g G%s",
-        p.alpha, p.stretch, p.newton_iterations, p.factorisations, p.J_min, p.J_max, p.sigma_m_max,
-        "" if p.valid else " (not valid)",
-    )
 
 
 class Continuation:
@@ -232,8 +212,10 @@ class Continuation:
     `problem` is a rtgel.fem.neohooke.NeoHookeanCell.
     """
 
-    def __init__(self, problem, alphas, settings: ContinuationSettings | None = None, save_alphas=(), on_save=None):
+    def __init__(self, problem, alphas, settings: ContinuationSettings | None = None, save_alphas=(), on_save=None,
+                 refiner=None):
         self.settings = s = settings or ContinuationSettings()
+        self.refiner = refiner  # a rtgel.fem.adapt.Refiner, or None: the mesh stays as it is
         alphas = np.asarray(alphas, float)
         if alphas.ndim != 1 or len(alphas) == 0 or np.any(np.diff(alphas) <= 0) or alphas[0] < 0:
             raise ValueError("the requested alphas must be non-negative and strictly increasing")
@@ -268,6 +250,7 @@ class Continuation:
             self.steps += 1
             if not (self.load_step() if self.mode == "load" else self.tip_step()):
                 break
+            self.adapt_mesh()
         self.explain_stop()
         return self.finish()
 
@@ -331,6 +314,21 @@ class Continuation:
         if not path.done and not curve.message.startswith("stopped"):
             curve.message = "stopped: " + curve.message
         return curve
+
+    def adapt_mesh(self) -> None:
+        """Between steps: refine where the refiner asks (rtgel.fem.adapt; it re-solves at the same load),
+        drop what belonged to the old mesh, and solve a requested alpha just solved again."""
+        solved = self.refiner.refine(self.problem, self.tracker) if self.refiner else None
+        if solved is None:
+            return
+        pb, path = self.problem, self.path
+        self.control = pb.displacement_functional(self.settings.control)
+        self.tangent, self.tangent_valid = pb.gf.vec.CreateVector(), False
+        self.load_history, self.tip_history, self.lam = [(self.alpha, pb.state()[0])], [], pb.stretch()
+        path.refinements = self.refiner.count
+        if path.i and path.points[path.i - 1].alpha == self.alpha:
+            path.i -= 1
+            path.record(*solved)
 
     # -- load control --------------------------------------------------------------------------
 
@@ -491,6 +489,7 @@ class Continuation:
             self.dtip *= s.max_step / d_alpha
 
 
-def continuation(problem, alphas, settings: ContinuationSettings | None = None, save_alphas=(), on_save=None) -> Curve:
+def continuation(problem, alphas, settings: ContinuationSettings | None = None, save_alphas=(), on_save=None,
+                 refiner=None) -> Curve:
     """lambda(alpha) of `problem` through the requested alphas (see Continuation)."""
-    return Continuation(problem, alphas, settings, save_alphas, on_save).run()
+    return Continuation(problem, alphas, settings, save_alphas, on_save, refiner).run()

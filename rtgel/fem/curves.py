@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .adapt import AdaptSettings, Refiner
 from .cell import CELL_RADIUS, FILM_HEIGHT, build_cell
 from .continuation import (  # noqa: F401  (the datasets' status codes, importable from here)
     STATUS_CONVERGED,
@@ -63,6 +64,7 @@ def solve_drop(
     threads: int = 1,
     element: str = "taylor_hood",
     condense: bool = True,
+    adapt: AdaptSettings | None = None,
 ):
     """lambda(alpha) of the drop with profile (r, z) (tip to foot, l_c) as an xarray Dataset.
 
@@ -70,7 +72,9 @@ def solve_drop(
     the `save_alphas` records the deformed free surface, the deformed mesh and 2W/G (Fig. 2B).
     `film_height` and `radius` default to the paper's cell (FILM_HEIGHT, CELL_RADIUS);
     `threads` pins NGSolve's task manager to that many threads; `element` and `condense` choose the
-    mixed element (rtgel.fem.neohooke.mixed_space).
+    mixed element (rtgel.fem.neohooke.mixed_space); `adapt` the refinement inside the continuation
+    (rtgel.fem.adapt; None: the mesh stays as built). Fields and modes are reported at the first
+    mesh's vertices, whatever the refinement.
     """
     import ngsolve as ng
 
@@ -94,9 +98,13 @@ def solve_drop(
             surf[:, k] = pb.fields(sr, sz, snormal)
             vert[:, k] = pb.fields(vr, vz)
 
-        curve = continuation(problem, alphas, settings, save_alphas, on_save)
+        refiner = Refiner(adapt) if adapt is not None and adapt.enabled else None
+        curve = continuation(problem, alphas, settings, save_alphas, on_save, refiner)
+        ds = curve_dataset(curve, cell, problem, save_alphas, (sr, sz, surf), (vr, vz, tris, vert), spec, settings, newton)
+        ds = ds.assign(refinement_variables(refiner, problem, len(tris)))
     # No timings in the dataset: identical inputs must give identical files (the job log has them).
-    return curve_dataset(curve, cell, problem, save_alphas, (sr, sz, surf), (vr, vz, tris, vert), spec, settings, newton)
+    ds.attrs["adaptive_refinement"] = _adapt_description(adapt)
+    return ds
 
 
 def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, settings, newton):
@@ -177,6 +185,8 @@ def _validity_variables(curve):
         "sigma_m_z": (A, curve.array("sigma_m_z"), {"units": one, "comment": lc, "long_name": "axial coordinate of the largest mean stress (film surface at 0)"}),
         "negative_eigenvalues": (A, curve.array("negative_eigenvalues").astype(np.int32), {"units": one, "long_name": "negative eigenvalues of the tangent on the incompressibility constraint (0: stable; -1: not checked)"}),
         "valid": (A, curve.array("valid").astype(np.int8), {"units": one, "long_name": "1 where the point is converged and every sampled det F lies in [1/j_factor, j_factor]", "flag_values": np.array([0, 1], np.int8), "flag_meanings": "not_valid valid"}),
+        "mesh_dofs": (A, curve.array("dofs").astype(np.int32), {"units": one, "long_name": "degrees of freedom of the mesh the point was solved on (-1: not solved)", "_FillValue": np.int32(-1)}),
+        "mesh_refinements": (A, curve.array("refinements").astype(np.int32), {"units": one, "long_name": "refinements of the mesh before the point was solved (rtgel.fem.adapt; -1: not solved)", "_FillValue": np.int32(-1)}),
     }
 
 
@@ -214,9 +224,42 @@ def _summary_variables(curve, cell, problem):
         "alpha_unstable": ((), curve.alpha_unstable, {"units": one, "long_name": "first alpha where the tangent on the constraint loses positive definiteness (NaN: never)", "method": curve.alpha_unstable_method or "none"}),
         "critical_ratio": ((), curve.critical_ratio, {"units": one, "long_name": "where the solver could not continue: lowest eigenvalue of the tangent on the constraint over its stress-free value (NaN: not such a stop)"}),
         "factorisations_total": ((), curve.factorisations, {"units": one, "long_name": "Jacobian factorisations over the whole continuation"}),
-        "n_elements": ((), cell.mesh.ne, {"units": one, "long_name": "mesh triangles"}),
-        "n_dofs": ((), problem.fes.ndof, {"units": one, "long_name": "degrees of freedom (displacement and pressure)"}),
+        "n_elements": ((), cell.mesh.ne, {"units": one, "long_name": "triangles of the final mesh"}),
+        "n_dofs": ((), problem.fes.ndof, {"units": one, "long_name": "degrees of freedom of the final mesh (displacement and pressure)"}),
     }
+
+
+def refinement_variables(refiner, problem, n_triangles):
+    """Where and why the mesh was refined (rtgel.fem.adapt): one entry per refinement, and per triangle
+    of the first mesh the elements of the final one inside it."""
+    events = refiner.events if refiner is not None else []
+    R = ("refinement",)
+    one, lc = "1", "in units of the capillary length l_c, reference configuration"
+
+    def column(name, dtype):
+        return np.array([getattr(e, name) for e in events], dtype)
+
+    inside = refiner.refined_elements(problem) if refiner is not None else np.ones(n_triangles, np.int32)
+    return {
+        "refinement_alpha": (R, column("alpha", float), {"units": one, "long_name": "alpha at which the mesh was refined"}),
+        "refinement_J_min": (R, column("J_min", float), {"units": one, "long_name": "smallest sampled det F that asked for the refinement"}),
+        "refinement_J_max": (R, column("J_max", float), {"units": one, "long_name": "largest sampled det F that asked for the refinement"}),
+        "refinement_r": (R, column("r", float), {"units": one, "comment": lc, "long_name": "radial coordinate of the element with the worst |log det F| at the refinement"}),
+        "refinement_z": (R, column("z", float), {"units": one, "comment": lc, "long_name": "axial coordinate of the element with the worst |log det F| at the refinement"}),
+        "refinement_marked": (R, column("marked", np.int32), {"units": one, "long_name": "elements marked for refinement, neighbours included"}),
+        "refinement_dofs": (R, column("dofs_after", np.int32), {"units": one, "long_name": "degrees of freedom after the refinement"}),
+        "refinement_elements": (R, column("elements_after", np.int32), {"units": one, "long_name": "mesh triangles after the refinement"}),
+        "refined_elements": (("triangle",), inside.astype(np.int32), {"units": one, "long_name": "elements of the final mesh inside this triangle of the first mesh (1: not refined; -1: padding)", "_FillValue": np.int32(-1)}),
+        "n_refinements": ((), np.int32(len(events)), {"units": one, "long_name": "refinements of the mesh during the continuation"}),
+    }
+
+
+def _adapt_description(adapt) -> str:
+    """The refinement settings in words, for the datasets' `adaptive_refinement` attribute."""
+    if adapt is None or not adapt.enabled:
+        return "off"
+    return (f"where sampled det F leaves [1/{adapt.j_threshold:g}, {adapt.j_threshold:g}], with neighbours, at most "
+            f"{adapt.max_refinements} refinements and {adapt.max_dofs} dofs (rtgel.fem.adapt)")
 
 
 def _pad(a, n, axis, fill):
@@ -239,7 +282,7 @@ def collect_curves(curves, shapes=None):
     for c in curves[1:]:
         if not (np.array_equal(c.alpha.values, curves[0].alpha.values) and np.array_equal(c.alpha_saved.values, curves[0].alpha_saved.values)):
             raise ValueError("all curves must share the alpha grid and the saved alphas")
-    sizes = {d: max(c.sizes[d] for c in curves) for d in ("vertex", "triangle", "surface_point")}
+    sizes = {d: max(c.sizes.get(d, 0) for c in curves) for d in ("vertex", "triangle", "surface_point", "refinement")}
     data = {}
     for name in curves[0].data_vars:
         v0 = curves[0][name]
@@ -263,7 +306,7 @@ def collect_curves(curves, shapes=None):
         beta = np.array([float(shapes.beta.sel(h0_over_lc=h, method="nearest")) for h in h0])
         ds["beta"] = ("h0_over_lc", beta, {"units": "1", "long_name": "beta = z_c / h0 from the shape (Eq. 2)", "definition": shapes.attrs.get("beta_definition", "")})
     keep = ("source", "stretch_definition", "length_unit", "stress_unit", "film_height_lc", "cell_radius_lc", "formulation",
-            "validity_rule", "cavitation_stress_G")
+            "validity_rule", "cavitation_stress_G", "adaptive_refinement")
     ds.attrs.update({k: curves[0].attrs[k] for k in keep})
     ds.attrs["flag_meanings_status"] = STATUS_FLAG_MEANINGS
     ds.attrs["title"] = "Axisymmetric FEM stretch lambda(alpha) of the seed-drop family (paper Fig. 3)"

@@ -124,6 +124,17 @@ class NeoHookeanCell(SaddlePointNewton):
         moment = ng.Integrate(ng.IfPos(ng.y, ng.y, 0) * r * ng.dx, mesh)
         self.work_vector = self.force.vec.CreateVector()
         self.work_vector.data = (self.h0 / moment) * self.force.vec
+        #: the reference vertices fields and modes are reported at: the first mesh's, kept by remesh
+        self.output_vertices = self.mesh_arrays()[:2]
+
+    def remesh(self, cell) -> None:
+        """Rebuild the problem on `cell` (its mesh refined, rtgel.fem.adapt), keeping the solver's
+        counters and the output vertices; the state is zero until the caller transfers it."""
+        kept = {k: getattr(self, k) for k in ("assemblies", "factorisations", "residual_evaluations", "output_vertices")}
+        settings = (self.newton_settings, self.element, self.condense)
+        self.__dict__.clear()  # every form, space and cache belonged to the old mesh
+        self.__init__(cell, *settings)
+        self.__dict__.update(kept)
 
     @property
     def element_description(self) -> str:
@@ -241,6 +252,10 @@ class NeoHookeanCell(SaddlePointNewton):
             self._element_moment = np.asarray(ng.Integrate(ng.x * ng.dx, self.cell.mesh, element_wise=True))
         return self._samples
 
+    def sampled_J(self):
+        """Pointwise det F at the sample points, array (element, sample point): rtgel.fem.adapt's indicator."""
+        return np.asarray(self._J(self._sample_points())).reshape(self.cell.mesh.ne, -1)
+
     def validity(self) -> dict:
         """Local observables of the state (docs/physics.md#range-of-validity), about 10 ms a call.
 
@@ -334,8 +349,7 @@ class NeoHookeanCell(SaddlePointNewton):
         mode = ng.GridFunction(self.fes)
         mode.vec[:] = 0.0
         mode.vec.FV().NumPy()[self._u_dofs] = vectors[:, 0]
-        r, z, _ = self.mesh_arrays()
-        shape = self._eval(mode.components[0], r, z)
+        shape = self._eval(mode.components[0], *self.output_vertices)
         shape /= np.nanmax(np.abs(shape))
         return float(values[0]), shape[:, 0], shape[:, 1]
 

@@ -57,6 +57,7 @@ class Tracker:
         t0 = time.process_time()
         self._point(p)
         self.cpu_s += time.process_time() - t0
+        log_point(p)
 
     def _point(self, p) -> None:
         s, pb = self.settings, self.problem
@@ -79,6 +80,14 @@ class Tracker:
         elif self.unstable is None:
             self.unstable = (pb.alpha, pb.state())
         return count
+
+    def remeshed(self) -> None:
+        """After a refinement (rtgel.fem.adapt): the stable state kept for the bisection belonged to the
+        old mesh, so the inertia is checked again at the refined state, which takes its place."""
+        self.last_stable = None
+        t0 = time.process_time()
+        self.check_stability()
+        self.cpu_s += time.process_time() - t0
 
     @property
     def found_instability(self) -> bool:
@@ -113,6 +122,9 @@ class Tracker:
         if self.unstable is not None and self.last_stable is not None:
             curve.alpha_unstable, curve.unstable_mode = self.bisect()
             curve.alpha_unstable_method = "bisection"
+        elif self.unstable is not None:  # unstable at once after a refinement: no stable state on its mesh
+            curve.alpha_unstable = self.unstable[0]
+            curve.alpha_unstable_method = "first state checked unstable on a refined mesh (an upper bound)"
         elif solved and solver_gave_up:
             self.approach_to_critical(curve)
         curve.alpha_valid_max = valid_reach(solved)
@@ -176,6 +188,16 @@ class Tracker:
                 _, mode_r, mode_z = pb.lowest_constrained_eigenvalue(s.stability_penalty, with_mode=True)
                 curve.unstable_mode = np.stack([mode_r, mode_z], axis=1)
         pb.restore(final[1])
+
+
+def log_point(p) -> None:
+    """The progress line of a solved point (the FEM jobs' log files, for `tail -f`): its load, stretch
+    and Newton work, the pointwise det F range, the largest mean stress and whether it is valid."""
+    log.info(
+        "alpha %g: lambda %.6g, %d Newton iterations, %d new factorisations, J [%.4g, %.4g], max sigma_m %.4g G%s",
+        p.alpha, p.stretch, p.newton_iterations, p.factorisations, p.J_min, p.J_max, p.sigma_m_max,
+        "" if p.valid else " (not valid)",
+    )
 
 
 def first_crossing(alphas, values, threshold):

@@ -234,6 +234,16 @@ properties:
           max_iterations: {type: integer, minimum: 1}
           max_chord_iterations: {type: integer, minimum: 0}
           reuse_contraction: {type: number, minimum: 0, maximum: 1}
+      adapt:
+        type: object
+        description: refinement inside the continuation (rtgel.fem.adapt.AdaptSettings; empty - its defaults)
+        default: {}
+        additionalProperties: false
+        properties:
+          enabled: {type: boolean}
+          j_threshold: {type: number, exclusiveMinimum: 1}
+          max_refinements: {type: integer, minimum: 0}
+          max_dofs: {type: integer, minimum: 0}
       threads: {type: integer, minimum: 1}
 
   fem3d:
