@@ -3,21 +3,25 @@
 With a locally incompressible element (p2bubble_p1disc) every element's mean det F is 1, and the
 pointwise det F departs from 1 only where the displacement is under-resolved inside an element.
 So the validity check's own sample of det F is the indicator: per element the largest |log det F|
-over the sample points (rtgel.fem.neohooke.NeoHookeanCell.element_strain_indicator).
+over the sample points (rtgel.fem.neohooke.NeoHookeanCell.sampled_J).
 
-Between two continuation steps the continuation asks `Refiner.refine` whether to refine. Where the
-indicator passes log(j_threshold), set well inside the validity band [1/j_factor, j_factor], those
-elements and their neighbours (sharing a vertex) are bisected in the reference configuration
-(NGSolve's mesh.Refine: total Lagrangian, new boundary vertices projected onto the OCC geometry,
-then curved again), the state moves to the refined mesh, and Newton re-equilibrates it at the same
-load. The transfer is exact up to the geometry's own change: the displacement (P2 + bubbles, or
-P_k) by interpolation (GridFunction.Set) from a copy of the mesh taken before the refinement, the
-discontinuous pressure by NGSolve's prolongation, which is exact for L2 fields; NGSolve's
-prolongation of a P2 field drops its high-order part, hence the copy. A continuous (Taylor-Hood)
-pressure is interpolated from the copy like the displacement.
+Between two continuation steps the continuation asks `Refiner.refine` whether to refine. Once the
+indicator passes log(j_threshold), set well inside the validity band [1/j_factor, j_factor], the
+elements past log(mark_threshold) and their neighbours (sharing a vertex) are bisected in the
+reference configuration (NGSolve's mesh.Refine: total Lagrangian, new boundary vertices projected
+onto the OCC geometry, then curved again). The state moves to the refined mesh exactly (Snapshot:
+continuous fields by interpolation from a copy of the mesh taken before the refinement, L2
+pressures by NGSolve's prolongation; its prolongation of a P2 field drops the high-order part,
+hence the copy).
 
-Settings (config.yaml fem.adapt): on or off, the threshold, the largest number of refinements and
-the largest number of dofs. Each refinement is logged and kept as an event (where, why, dofs).
+The refined mesh's equilibrium at the same load is then found by following the path again from
+alpha = 0 on it (resolve "retrace", the default): Newton from the transferred state (resolve
+"transfer") converges, but to another discrete equilibrium whose elements on the axis carry a det F
+far from 1 that the r-weighted energy and constraint hardly see, and worse with every refinement
+(measured in docs/physics.md#adaptive-refinement).
+
+Settings (config.yaml fem.adapt): on or off, the two thresholds, the largest number of
+refinements and of dofs, how to re-solve. Each refinement is logged and kept (Refinement).
 """
 
 from __future__ import annotations
