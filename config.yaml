@@ -143,11 +143,16 @@ fem:
   continuation: {}
   newton: {}
   # Refinement inside the continuation (rtgel.fem.adapt, docs/physics.md#adaptive-refinement): between
-  # steps, the elements whose sampled det F leaves [1/j_threshold, j_threshold] (inside the validity band)
-  # and their neighbours are bisected, the state transferred exactly and re-solved at the same alpha.
+  # steps, once some element's sampled det F leaves [1/j_threshold, j_threshold] (inside the validity band),
+  # the elements outside [1/mark_threshold, mark_threshold] and their neighbours are bisected, the state is
+  # transferred exactly, and the refined mesh's equilibrium at the same alpha is found by following the
+  # path again from alpha = 0 (resolve: retrace; transfer: Newton from the transferred state, which finds
+  # spurious states on the axis).
   adapt:
     enabled: true
     j_threshold: 1.25
+    mark_threshold: 1.1
+    resolve: retrace
     max_refinements: 12                # per curve
     max_dofs: 12000                    # no refinement from this many degrees of freedom on
   threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)

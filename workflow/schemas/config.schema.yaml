@@ -242,6 +242,8 @@ properties:
         properties:
           enabled: {type: boolean}
           j_threshold: {type: number, exclusiveMinimum: 1}
+          mark_threshold: {type: number, exclusiveMinimum: 1}
+          resolve: {enum: [retrace, transfer]}
           max_refinements: {type: integer, minimum: 0}
           max_dofs: {type: integer, minimum: 0}
       threads: {type: integer, minimum: 1}
