@@ -7,6 +7,8 @@ Modules, lowest first (NGSolve is imported only where it is used, so importing t
   the tangent inertia check;
 * neohooke — the incompressible neo-Hookean problem: spaces, the energy, the load, observables;
 * continuation — load / displacement continuation through the requested alphas;
+* adapt — refinement between continuation steps where det F departs from 1: indicator, marking,
+  the state's exact transfer, the refined mesh's equilibrium;
 * curves — one drop's lambda(alpha) as a dataset, and the family's dataset;
 * figure_drops — FEM runs of the given drops that Figs. 1A and 2B-C show;
 * flat_layer — the published check: the elastic Rayleigh-Taylor threshold of a flat bonded layer
