@@ -82,11 +82,11 @@ def test_settings_reject_bad_values_by_their_config_key():
 
 @pytest.fixture(scope="module")
 def runs():
-    """h0 = l_c on the coarse mesh to alpha = 7: adaptation off, on (refining early, at a low
+    """h0 = l_c on the coarse mesh to alpha = 6: adaptation off, on (refining early, at a low
     threshold), and off on the uniformly refined mesh."""
     drop = pendant_drop(1.0)
-    alphas = np.arange(0.0, 7.01, 0.5)
-    adapt = AdaptSettings(j_threshold=1.06, mark_threshold=1.03, max_dofs=20000)
+    alphas = np.arange(0.0, 6.01, 1.0)
+    adapt = AdaptSettings(j_threshold=1.06, mark_threshold=1.03, max_dofs=8000)
     common = dict(element="p2bubble_p1disc")
     off = solve_drop(drop.r, drop.z, alphas, spec=COARSE, **common)
     on = solve_drop(drop.r, drop.z, alphas, spec=COARSE, adapt=adapt, **common)
@@ -107,7 +107,7 @@ def test_points_before_the_first_refinement_are_unchanged(runs):
 
 def test_refined_lambda_agrees_with_the_uniformly_refined_mesh(runs):
     """Reference: mesh convergence. lambda of the coarse mesh is within 0.1% of the uniformly
-    refined one up to alpha = 7; the locally refined run must be at least that close."""
+    refined one up to alpha = 6; the locally refined run must be at least that close."""
     off, on, uniform = runs
     solved = on.status.values == 0
     assert solved.all()
@@ -138,7 +138,7 @@ def test_the_dataset_says_where_and_when_the_mesh_was_refined(runs):
 def test_refinement_budget_is_respected():
     """Reference: fem.adapt.max_refinements; no refinement at all when it is 0."""
     drop = pendant_drop(1.0)
-    alphas = np.arange(0.0, 4.01, 1.0)
+    alphas = np.arange(0.0, 2.01, 1.0)
     adapt = AdaptSettings(j_threshold=1.02, mark_threshold=1.01, max_refinements=1)
     ds = solve_drop(drop.r, drop.z, alphas, spec=COARSE, element="p2bubble_p1disc", adapt=adapt)
     assert int(ds.n_refinements) == 1

@@ -241,14 +241,14 @@ def refinement_variables(refiner, problem, n_triangles):
 
     inside = refiner.refined_elements(problem) if refiner is not None else np.ones(n_triangles, np.int32)
     return {
-        "refinement_alpha": (R, column("alpha", float), {"units": one, "long_name": "alpha at which the mesh was refined"}),
-        "refinement_J_min": (R, column("J_min", float), {"units": one, "long_name": "smallest sampled det F that asked for the refinement"}),
-        "refinement_J_max": (R, column("J_max", float), {"units": one, "long_name": "largest sampled det F that asked for the refinement"}),
-        "refinement_r": (R, column("r", float), {"units": one, "comment": lc, "long_name": "radial coordinate of the element with the worst |log det F| at the refinement"}),
-        "refinement_z": (R, column("z", float), {"units": one, "comment": lc, "long_name": "axial coordinate of the element with the worst |log det F| at the refinement"}),
-        "refinement_marked": (R, column("marked", np.int32), {"units": one, "long_name": "elements marked for refinement, neighbours included", "_FillValue": np.int32(-1)}),
-        "refinement_dofs": (R, column("dofs_after", np.int32), {"units": one, "long_name": "degrees of freedom after the refinement", "_FillValue": np.int32(-1)}),
-        "refinement_elements": (R, column("elements_after", np.int32), {"units": one, "long_name": "mesh triangles after the refinement", "_FillValue": np.int32(-1)}),
+        "refinement_alpha": (R, column("alpha", float), {"units": one, "long_name": "alpha at which the mesh was refined (NaN: padding, the drop had fewer refinements)"}),
+        "refinement_J_min": (R, column("J_min", float), {"units": one, "long_name": "smallest sampled det F that asked for the refinement (NaN: padding, the drop had fewer refinements)"}),
+        "refinement_J_max": (R, column("J_max", float), {"units": one, "long_name": "largest sampled det F that asked for the refinement (NaN: padding, the drop had fewer refinements)"}),
+        "refinement_r": (R, column("r", float), {"units": one, "comment": lc, "long_name": "radial coordinate of the element with the worst |log det F| at the refinement (NaN: padding, the drop had fewer refinements)"}),
+        "refinement_z": (R, column("z", float), {"units": one, "comment": lc, "long_name": "axial coordinate of the element with the worst |log det F| at the refinement (NaN: padding, the drop had fewer refinements)"}),
+        "refinement_marked": (R, column("marked", np.int32), {"units": one, "long_name": "elements marked for refinement, neighbours included (-1: padding, the drop had fewer refinements)", "_FillValue": np.int32(-1)}),
+        "refinement_dofs": (R, column("dofs_after", np.int32), {"units": one, "long_name": "degrees of freedom after the refinement (-1: padding, the drop had fewer refinements)", "_FillValue": np.int32(-1)}),
+        "refinement_elements": (R, column("elements_after", np.int32), {"units": one, "long_name": "mesh triangles after the refinement (-1: padding, the drop had fewer refinements)", "_FillValue": np.int32(-1)}),
         "refined_elements": (("triangle",), inside.astype(np.int32), {"units": one, "long_name": "elements of the final mesh inside this triangle of the first mesh (1: not refined; -1: padding)", "_FillValue": np.int32(-1)}),
         "n_refinements": ((), np.int32(len(events)), {"units": one, "long_name": "refinements of the mesh during the continuation"}),
     }
