@@ -138,7 +138,7 @@ def test_the_dataset_says_where_and_when_the_mesh_was_refined(runs):
 def test_refinement_budget_is_respected():
     """Reference: fem.adapt.max_refinements; no refinement at all when it is 0."""
     drop = pendant_drop(1.0)
-    alphas = np.arange(0.0, 2.01, 1.0)
+    alphas = np.arange(0.0, 4.01, 2.0)
     adapt = AdaptSettings(j_threshold=1.02, mark_threshold=1.01, max_refinements=1)
     ds = solve_drop(drop.r, drop.z, alphas, spec=COARSE, element="p2bubble_p1disc", adapt=adapt)
     assert int(ds.n_refinements) == 1
