@@ -265,7 +265,11 @@ class Refiner:
             # untracked, and in longer steps: only the end of this path is kept
             quiet = replace(given, track_validity=False, stop_at_invalid=False, initial_step=2 * given.initial_step,
                             max_step=2 * given.max_step)
-            point = continuation(problem, np.array([alpha]), quiet).points[0]
+            log.disabled = True  # its progress line is not a point of the curve
+            try:
+                point = continuation(problem, np.array([alpha]), quiet).points[0]
+            finally:
+                log.disabled = False
             if point.status != STATUS_NOT_REACHED and abs(problem.alpha - alpha) < 1e-12:
                 return True, point.newton_iterations, point.residual, "the path from alpha = 0"
         snapshot.transfer(problem)
