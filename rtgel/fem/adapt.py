@@ -34,6 +34,9 @@ import numpy as np
 
 log = logging.getLogger("rtgel.fem.continuation")
 
+#: the retraced path (resolve "retrace") steps this many times longer than the curve's own path
+RETRACE_STEPS = 2.0
+
 
 @dataclass(frozen=True)
 class AdaptSettings:
@@ -263,8 +266,8 @@ class Refiner:
         if self.settings.resolve == "retrace":
             given = continuation_settings or ContinuationSettings()
             # untracked, and in longer steps: only the end of this path is kept
-            quiet = replace(given, track_validity=False, stop_at_invalid=False, initial_step=2 * given.initial_step,
-                            max_step=2 * given.max_step)
+            quiet = replace(given, track_validity=False, stop_at_invalid=False,
+                            initial_step=RETRACE_STEPS * given.initial_step, max_step=RETRACE_STEPS * given.max_step)
             log.disabled = True  # its progress line is not a point of the curve
             try:
                 point = continuation(problem, np.array([alpha]), quiet).points[0]
