@@ -201,8 +201,8 @@ plotting:
     n_curves: 25
     h_over_lc_max: 6.0
     n_curve_points: 300
-  fem_vs_model:                   # Eq. 3 against the FEM surface for one hair set (Fig. 4B: the FEM surface
-                                  # reaches its alpha; 4C and 4D need it beyond its valid points)
+  fem_vs_model:                   # Eq. 3 against the FEM surface for one hair set (the FEM surface reaches the
+                                  # alpha of Figs. 4B and 4C, with fem.adapt; 4D needs it beyond its valid points)
     dataset: synthetic_fig4b_vps8
     bins: 30
   drop_to_hair:                   # Fig. 1A
