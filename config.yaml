@@ -154,6 +154,19 @@ fem:
   # is not (stop_at_invalid: true). e.g. continuation: {stop_at_invalid: false}, newton: {max_iterations: 8}
   continuation: {}
   newton: {}
+  # Refinement inside the continuation (rtgel.fem.adapt, docs/physics.md#adaptive-refinement): between
+  # steps, once some element's sampled det F leaves [1/j_threshold, j_threshold] (inside the validity band),
+  # the elements outside [1/mark_threshold, mark_threshold] and their neighbours are bisected, the state is
+  # transferred exactly, and the refined mesh's equilibrium at the same alpha is found by following the
+  # path again from alpha = 0 (resolve: retrace; transfer: Newton from the transferred state, which finds
+  # spurious states on the axis).
+  adapt:
+    enabled: true
+    j_threshold: 1.25
+    mark_threshold: 1.1
+    resolve: retrace
+    max_refinements: 12                # per curve
+    max_dofs: 12000                    # no refinement from this many degrees of freedom on
   threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)
 
 # The 3D check of the axisymmetric cell (rtgel.fem3d, docs/physics.md#the-hexagonal-cell-in-3d): the
@@ -200,8 +213,8 @@ plotting:
     n_curves: 25
     h_over_lc_max: 6.0
     n_curve_points: 300
-  fem_vs_model:                   # Eq. 3 against the FEM surface for one hair set (Fig. 4B: the FEM surface
-                                  # reaches its alpha; 4C and 4D need it beyond its valid points)
+  fem_vs_model:                   # Eq. 3 against the FEM surface for one hair set (the FEM surface reaches the
+                                  # alpha of Figs. 4B and 4C, with fem.adapt; 4D needs it beyond its valid points)
     dataset: synthetic_fig4b_vps8
     bins: 30
   drop_to_hair:                   # Fig. 1A
