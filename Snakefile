@@ -5,9 +5,10 @@
 
 import sys
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
-from rtgel.runs import claim_workdir
+from rtgel.config_values import apply_schema, check_config_files
+from rtgel.runs import claim_workdir, remove_damaged_datasets
 
 min_version("9.0")
 
@@ -15,7 +16,11 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
+# The config against workflow/schemas/config.schema.yaml, its defaults filled in: rtgel.config_values
+# (stricter than Snakemake's `validate`, naming the key in a message of bounded size, refusing a
+# config that expands without bound, and quicker to start).
+check_config_files(workflow.configfiles)
+apply_schema(config)
 
 
 include: "workflow/rules/common.smk"
@@ -28,9 +33,12 @@ include: "workflow/rules/archive.smk"
 
 
 # The locks and temporaries of a killed run go before this run takes its own (rtgel.runs).
+# A damaged dataset (a truncated copy) is removed, so that its job remakes it (rtgel.runs).
 if workflow.is_main_process:
     for leftover in claim_workdir(RESULTS):
         print(f"removed {leftover}, left by a run that was killed", file=sys.stderr)
+    for damaged, reason in remove_damaged_datasets(RESULTS):
+        print(f"removed {damaged}: {reason}; its job makes it again", file=sys.stderr)
 
 
 rule figures:

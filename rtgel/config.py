@@ -8,12 +8,12 @@ functions with the resolved config; everything here is plain Python, tested with
 
 from __future__ import annotations
 
-import numpy as np
-
-from .calibration.drops import DEFAULT_REL_ERR, read_drops
+from .config_limits import MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
 from .config_values import check_values
-from .measurements import MIN_FIT_HEIGHTS, MeasurementError, read_heights
-from .params import Experiment, omega2_for_alpha_tilde
+
+# The Snakefile imports this module at start-up, which must stay quick (docs/design.md#start-up): the
+# modules that pull in scipy, pandas or xarray (calibration, stats, fem, measurements) are imported
+# in the functions that need them, i.e. only when measurement files are declared or a job runs.
 
 #: Prefix of the data sets the workflow generates (results/synthetic/synthetic_*.csv).
 SYNTHETIC_PREFIX = "synthetic_"
@@ -94,6 +94,8 @@ def stretched_drop_sets(cfg) -> list[str]:
 def stretched_drops_params(cfg, name) -> dict:
     """What rule fit_G_drops needs of a stretched-drop set: its experiment's process parameters and the
     relative error of heights without error columns."""
+    from .calibration.drops import DEFAULT_REL_ERR
+
     m = user_measurements(cfg, STRETCHED_KIND)[name]
     return {"experiment": experiment_params(cfg, m["experiment"]), "rel_err": float(m.get("rel_err", DEFAULT_REL_ERR))}
 
@@ -117,6 +119,8 @@ def initial_set(cfg, dataset) -> str:
 def pattern_omega2(exp, pattern) -> float:
     """Omega2 (rpm) that stretches a synthetic pattern: the speed at which its G gives its alpha~
     (alpha~ = rho g_eff l_c / G, Eq. 3; rtgel.params.omega2_for_alpha_tilde)."""
+    from .params import omega2_for_alpha_tilde
+
     return float(
         omega2_for_alpha_tilde(
             exp["gamma_N_per_m"],
@@ -163,13 +167,16 @@ def check_config(cfg) -> None:
     Reads every declared measurement file once.
     """
     check_values(cfg)
+    check_job_sizes(cfg)
     _check_experiments(cfg)
     _check_synthetic(cfg)
     _check_measurements(cfg)
     _check_fit(cfg)
     _check_job_keys(cfg)
     _check_fem(cfg)
+    _check_fem3d(cfg)
     _check_figures(cfg)
+    _check_plotting(cfg["plotting"])
 
 
 def _check_experiments(cfg):
@@ -204,6 +211,11 @@ def _check_measurements(cfg):
     if PAPER_INITIAL in names:
         raise ValueError(f"config: measurements: the name {PAPER_INITIAL!r} is reserved (an initial set of {PAPER_INITIAL!r} "
                          "means the paper's mu, sigma); rename the measurement")
+    if not cfg["measurements"]:
+        return
+    from .measurements import MIN_FIT_HEIGHTS, read_heights
+    from .params import Experiment
+
     known = set(drop_sets(cfg)) | {PAPER_INITIAL}
     for m in cfg["measurements"]:
         where = f"config: measurements[{m['name']}]"
@@ -226,6 +238,9 @@ def _check_measurements(cfg):
 
 def _check_below_cut(path, h0):
     """A drop file's heights at most the stability limit (drops above it drip; fit.cut_at_stability_limit)."""
+    import numpy as np
+
+    from .measurements import MeasurementError
     from .stats import DEFAULT_CUT
 
     above = np.flatnonzero(h0 > DEFAULT_CUT)
@@ -236,6 +251,9 @@ def _check_below_cut(path, h0):
 
 def _check_stretched(cfg, m, where, exp):
     """A stretched-drop file: fixed columns (no column, unit, initial), read once, and a speed for every row."""
+    from .calibration.drops import DEFAULT_REL_ERR, read_drops
+    from .params import Experiment
+
     extra = sorted({"column", "unit", "initial"} & set(m))
     if extra:
         raise ValueError(f"{where}: {extra} do not apply to kind {STRETCHED_KIND} (its columns are fixed: data/README.md)")
@@ -268,16 +286,14 @@ def _check_job_keys(cfg):
 
 def _check_fem(cfg):
     """The FEM's alpha grid exists and holds every alpha it is to save (rtgel.fem.curves drops any other);
-    the element-size floor is below its cap (else the cap alone sets the size)."""
-    from .fem.curves import alpha_grid
-
+    the element-size floor is below its cap (else the cap alone sets the size). The grid's size is
+    checked in rtgel.config_limits."""
     fem = cfg["fem"]
-    try:
-        alphas = alpha_grid(fem["alpha_max"], fem["alpha_step"])
-    except ValueError as exc:
-        raise ValueError(f"config: fem.alpha_max, fem.alpha_step: {exc}") from None
+    n = load_points(fem["alpha_max"], fem["alpha_step"], "fem", MAX_LOAD_POINTS)
     for k, a in enumerate(fem["save_alpha"]):
-        if not abs(alphas - a).min() <= 1e-12:
+        # the grid's alphas are round(i * step, 12) (rtgel.fem.curves.alpha_grid)
+        i = min(max(round(a / fem["alpha_step"]), 0), n - 1)
+        if not abs(round(i * fem["alpha_step"], 12) - a) <= 1e-12:
             raise ValueError(f"config: fem.save_alpha[{k}] = {a} is not one of the requested alphas "
                              f"0, {fem['alpha_step']:g}, ..., {fem['alpha_max']:g} (fem.alpha_step, fem.alpha_max)")
     mesh = fem["mesh"]
@@ -293,6 +309,17 @@ def _experiment_of(cfg, key, name, need_omega2=False):
     if need_omega2 and exp.get("omega2_rpm") is None:
         raise ValueError(f"config: {key} = {name!r}: that experiment has no omega2_rpm, the speed that stretches the drops")
     return exp
+
+
+def _check_data_file(key, path):
+    """A data file a config key names is a regular file (not missing, a FIFO or a device), named by key."""
+    from .measurements import MeasurementError, require_regular_file
+
+    if path is not None:
+        try:
+            require_regular_file(path)
+        except MeasurementError as exc:
+            raise ValueError(f"config: {key}: {exc}") from None
 
 
 def _check_figures(cfg):
@@ -312,7 +339,40 @@ def _check_figures(cfg):
     if slow:
         raise ValueError(f"config: figures.stretching.omega_steps_rpm {slow} must exceed the experiment's omega1_rpm ({w1}): "
                          "each step is a speed-up")
+    for name in ("lambda_alpha", "stretching"):
+        _check_data_file(f"figures.{name}.measured", figs[name]["measured"])
     shown = cfg["plotting"].get("stretching", {}).get("shown_h0_over_lc")
     if shown is not None and not any(abs(shown - h) <= 1e-9 * h for h in st["h0_over_lc"]):
         raise ValueError(f"config: plotting.stretching.shown_h0_over_lc = {shown} is not one of "
                          f"figures.stretching.h0_over_lc {st['h0_over_lc']}")
+
+
+def _check_fem3d(cfg):
+    """The 3D check as the FEM stage: its alpha grid a multiple of its step (rtgel.config_limits) and its
+    element-size floor below the cap."""
+    mesh = {**WEDGE_SPEC_DEFAULTS, **cfg["fem3d"]["mesh"]}
+    h_min, h_max = mesh["h_min"], mesh["h_max"]
+    if h_min > h_max:
+        raise ValueError(f"config: fem3d.mesh.h_min ({h_min}) must not exceed fem3d.mesh.h_max ({h_max})")
+
+
+#: The plotting keys naming a matplotlib colormap, and those naming a colour.
+COLORMAP_KEYS = ("colormap", "energy_colormap")
+COLOR_KEYS = ("fill_color",)
+
+
+def _check_plotting(plotting):
+    """Every colormap and colour a figure is given is one matplotlib knows (checked here, not as a
+    traceback in the figure job). matplotlib.colors and its colormap registry only: pyplot stays out."""
+    from matplotlib import colormaps
+    from matplotlib.colors import is_color_like
+
+    sections = {"": plotting, **{f"{k}.": v for k, v in plotting.items() if isinstance(v, dict)}}
+    for prefix, settings in sections.items():
+        for key, value in settings.items():
+            if key in COLORMAP_KEYS and value not in colormaps:
+                raise ValueError(f"config: plotting.{prefix}{key} = {value!r} is not a matplotlib colormap "
+                                 f"(e.g. viridis, magma, cividis; matplotlib.colormaps lists them)")
+            if key in COLOR_KEYS and not is_color_like(value):
+                raise ValueError(f"config: plotting.{prefix}{key} = {value!r} is not a matplotlib colour "
+                                 "(a name such as 'tab:blue', '#4477aa' or 'C0')")

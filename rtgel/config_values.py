@@ -13,13 +13,20 @@ pass that validation and would reach the jobs:
 - a key written twice: YAML keeps the last of two equal keys, so a duplicated experiment or section
   silently replaces the first. ``check_config_files`` reads each config file again and refuses it.
 
+Two more keep a config from exhausting the machine before anything else reads it:
+``check_config_size`` refuses a config of more than MAX_CONFIG_VALUES values (a YAML alias bomb
+expands to millions, and printing it took 19 MB), and every message quotes a value in at most
+MAX_QUOTED characters (``quoted``).
+
 Every error is a ValueError starting with ``config:`` and naming the key, as the cross-checks of
 rtgel.config do.
 """
 
 from __future__ import annotations
 
+import copy
 import math
+import reprlib
 from functools import lru_cache
 from pathlib import Path
 
@@ -27,6 +34,36 @@ import yaml
 
 #: The schema config.yaml is validated against (the Snakefile's `validate`).
 SCHEMA = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+#: Most values (numbers, strings, lists, mappings) a config may hold once YAML aliases are expanded:
+#: the shipped one holds about 300.
+MAX_CONFIG_VALUES = 100_000
+#: Most characters of a value quoted in a message.
+MAX_QUOTED = 200
+
+
+def quoted(value) -> str:
+    """repr(value), cut to MAX_QUOTED characters (a message stays short whatever the value)."""
+    short = reprlib.Repr()
+    short.maxstring = short.maxother = MAX_QUOTED
+    text = short.repr(value)
+    return text if len(text) <= MAX_QUOTED else text[: MAX_QUOTED - 3] + "..."
+
+
+def check_config_size(cfg, limit=MAX_CONFIG_VALUES) -> None:
+    """ValueError if `cfg` holds more than `limit` values counted as printed (a list or mapping
+    reached twice through YAML aliases counts twice); stops counting at the limit, so the time is
+    bounded too."""
+    stack, count = [(cfg, ())], 0
+    while stack:
+        node, path = stack.pop()
+        count += 1
+        if count > limit:
+            raise ValueError(f"config: more than {limit} values (the shipped config holds about 300), the last "
+                             f"counted at {key_path(path) or 'the top'}: YAML aliases (&, *) that expand without bound?")
+        if isinstance(node, dict):
+            stack.extend((v, path + (k,)) for k, v in node.items())
+        elif isinstance(node, (list, tuple)):
+            stack.extend((v, path + (i,)) for i, v in enumerate(node))
 
 
 def key_path(parts) -> str:
@@ -54,7 +91,7 @@ def _increasing(validator, value, instance, schema):
     from jsonschema import ValidationError
 
     if value and isinstance(instance, list) and any(not b > a for a, b in zip(instance, instance[1:])):
-        yield ValidationError(f"must be increasing (low, high), got {instance}")
+        yield ValidationError(f"must be increasing (low, high), got {quoted(instance)}")
 
 
 @lru_cache(maxsize=1)
@@ -66,7 +103,40 @@ def _strict_validator():
         "integer", lambda _checker, x: isinstance(x, int) and not isinstance(x, bool)
     )
     strict = validators.extend(Draft202012Validator, {"increasing": _increasing}, type_checker=checker)
-    return strict(yaml.safe_load(SCHEMA.read_text()))
+    return strict(yaml.load(SCHEMA.read_text(), Loader=_FAST_LOADER))  # noqa: S506 (a safe loader)
+
+
+def _set_defaults(properties_keyword):
+    """The `properties` keyword that first fills in each absent property's schema default (the
+    recipe of jsonschema's FAQ, as Snakemake's `validate(..., set_default=True)`)."""
+
+    def properties(validator, props, instance, schema):
+        if isinstance(instance, dict):
+            for name, sub in props.items():
+                if isinstance(sub, dict) and "default" in sub:
+                    instance.setdefault(name, copy.deepcopy(sub["default"]))
+        yield from properties_keyword(validator, props, instance, schema)
+
+    return properties
+
+
+@lru_cache(maxsize=1)
+def _defaults_validator():
+    """The strict validator whose `properties` keyword fills in defaults."""
+    from jsonschema import validators
+
+    strict = _strict_validator()
+    base = type(strict)
+    return validators.extend(base, {"properties": _set_defaults(base.VALIDATORS["properties"])})(strict.schema)
+
+
+def apply_schema(cfg) -> None:
+    """Validate `cfg` as check_values does, then fill in the schema's defaults (in place). What the
+    Snakefile runs instead of Snakemake's `validate`, which parses the schema again with
+    pure-Python YAML (a tenth of a no-op run's start-up) and quotes whole values in its messages."""
+    check_values(cfg)
+    for _ in _defaults_validator().iter_errors(cfg):  # every error was refused above
+        pass
 
 
 def check_schema_strictly(cfg) -> None:
@@ -74,13 +144,30 @@ def check_schema_strictly(cfg) -> None:
     error = next(iter(sorted(_strict_validator().iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))), None)
     if error is None:
         return
-    where = key_path(error.absolute_path)
+    where = key_path(error.absolute_path) or "the top level"
     if error.validator == "type" and isinstance(error.instance, float):
         raise ValueError(f"config: {where} must be an integer, got {error.instance} (write it without a decimal point)")
-    raise ValueError(f"config: {where}: {error.message}")
+    if error.validator in ("pattern", "maxLength", "minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
+        # jsonschema's own message quotes the whole value; the schema's description says what is wanted
+        rule = f"{error.validator} {quoted(error.validator_value)}"
+        wanted = f"{rule}: {error.schema['description']}" if "description" in error.schema else rule
+        if "propertyNames" in error.schema_path:  # the path is the mapping's; the instance one of its keys
+            raise ValueError(f"config: {where}: the key {quoted(error.instance)} is refused ({wanted})")
+        raise ValueError(f"config: {where} = {quoted(error.instance)} is refused ({wanted})")
+    raise ValueError(f"config: {where}: {_bounded(error.message)}")
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
+def _bounded(message: str) -> str:
+    """A validator's message cut to a few hundred characters (it may quote a huge value whole)."""
+    return message if len(message) <= 2 * MAX_QUOTED else message[: 2 * MAX_QUOTED] + f"... ({len(message)} characters)"
+
+
+#: libyaml's safe loader where PyYAML was built with it (ten times faster: these files are read at
+#: every start-up), the pure-Python one otherwise.
+_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _UniqueKeyLoader(_FAST_LOADER):
     """A YAML loader that refuses a mapping with the same key twice (PyYAML keeps the last)."""
 
 
@@ -90,7 +177,7 @@ def _construct_unique_mapping(loader, node, deep=False):
         key = loader.construct_object(key_node, deep=deep)
         if key in seen:
             raise ValueError(
-                f"{loader.name}, line {key_node.start_mark.line + 1}: config: key {key!r} appears twice in one "
+                f"{key_node.start_mark.name}, line {key_node.start_mark.line + 1}: config: key {key!r} appears twice in one "
                 f"mapping (first on line {seen[key] + 1}); YAML would keep only the last"
             )
         seen[key] = key_node.start_mark.line
@@ -104,10 +191,12 @@ def check_config_files(paths) -> None:
     """ValueError naming file, line and key where a config file has a key twice in one mapping."""
     for path in paths:
         with open(path, encoding="utf-8") as f:
-            yaml.load(f, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
+            yaml.load(f, Loader=_UniqueKeyLoader)  # noqa: S506 (a safe loader's subclass)
 
 
 def check_values(cfg) -> None:
-    """Every value of the validated config: finite numbers, then the schema read strictly."""
+    """Every value of the config: its size, finite numbers, then the schema read strictly (run before
+    Snakemake's own validation, whose messages quote the whole offending value)."""
+    check_config_size(cfg)
     check_finite(cfg)
     check_schema_strictly(cfg)

@@ -24,9 +24,11 @@ from importlib import metadata
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from . import __version__
+
+# xarray (with pandas) is imported where a dataset is read: the Snakefile imports this module at
+# start-up for its file names and atomic writes only, which must stay quick (docs/design.md#start-up).
 
 #: Packages whose versions go into every dataset's attributes.
 PROVENANCE_PACKAGES = ("numpy", "scipy", "xarray", "netCDF4", "ngsolve", "pandas", "matplotlib", "snakemake")
@@ -221,5 +223,7 @@ def write_dataset(ds: xr.Dataset, path, rule: str, params=None) -> None:
 
 def read_dataset(path) -> xr.Dataset:
     """Open a NetCDF dataset fully into memory (so the file is closed again at once)."""
+    import xarray as xr
+
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()

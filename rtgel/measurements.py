@@ -7,8 +7,8 @@ unit declared (``unit: mm``). Lines starting with ``#`` are comments (the synthe
 provenance there). Heights in a length unit are divided by l_c of the experiment.
 
 Every problem stops with a ``MeasurementError`` naming the file and, where there is one, the row
-(data rows are counted from 1, the file line is given too): a directory or a binary or non-UTF-8
-file, an empty file, a missing, repeated or (without a declared column) ambiguous height column, a
+(data rows are counted from 1, the file line is given too): a directory, FIFO or device, a file over
+MAX_FILE_BYTES, a binary or non-UTF-8 file, an empty file, a missing, repeated or (without a declared column) ambiguous height column, a
 row with more cells than the header (a decimal comma: ``0,718``), an unknown unit, a non-numeric,
 non-finite, negative, zero or vanishing height (below MIN_HEIGHT_OVER_LC), too few heights to fit.
 """
@@ -16,6 +16,8 @@ non-finite, negative, zero or vanishing height (below MIN_HEIGHT_OVER_LC), too f
 from __future__ import annotations
 
 import csv
+import os
+import stat
 from pathlib import Path
 
 import numpy as np
@@ -64,14 +66,38 @@ def _unit_from_column(column):
     return None
 
 
+#: Largest measurement file read (bytes): 256 MiB, some ten million heights.
+MAX_FILE_BYTES = 256 * 2**20
+
+#: What a path that is no regular file is, by its stat mode (stat.S_ISDIR ...).
+_NOT_REGULAR = {stat.S_ISDIR: "a directory", stat.S_ISFIFO: "a FIFO (named pipe)", stat.S_ISCHR: "a character device",
+                stat.S_ISBLK: "a block device", stat.S_ISSOCK: "a socket"}
+
+
+def require_regular_file(path, max_bytes=MAX_FILE_BYTES) -> int:
+    """The size of `path` if it is a regular file (links followed) of at most `max_bytes`; else a
+    MeasurementError naming it. Checked by stat, without opening: a FIFO would make a reader wait
+    forever and a device read without end."""
+    try:
+        mode = os.stat(path)
+    except FileNotFoundError:
+        raise MeasurementError(path, "file not found") from None
+    except OSError as exc:
+        raise MeasurementError(path, f"cannot be read ({exc.strerror})") from None
+    for test, what in _NOT_REGULAR.items():
+        if test(mode.st_mode):
+            raise MeasurementError(path, f"is {what}, not a regular file")
+    if mode.st_size > max_bytes:
+        raise MeasurementError(path, f"is {mode.st_size} bytes, more than the {max_bytes} a measurement file may have")
+    return mode.st_size
+
+
 def read_text(path) -> str:
     """The text of a measurement file (UTF-8, with or without a byte-order mark); a MeasurementError naming
-    the file if it is missing, a directory, binary or in another encoding."""
+    the file if it is missing, not a regular file (rtgel.measurements.require_regular_file), binary or in
+    another encoding."""
     path = Path(path)
-    if path.is_dir():
-        raise MeasurementError(path, "is a directory, not a CSV file")
-    if not path.is_file():
-        raise MeasurementError(path, "file not found")
+    require_regular_file(path)
     data = path.read_bytes()
     if b"\x00" in data:
         raise MeasurementError(path, "binary file (it contains NUL bytes), not a CSV text file")

@@ -1,4 +1,5 @@
-"""A workflow run's claim on its working folder, and the removal of what a killed run left behind.
+"""A workflow run's claim on its working folder, the removal of what a killed run left behind, and
+what keeps results no older than their data (checksums of data files, damaged datasets found).
 
 An interrupted job leaves nothing that looks finished: its files are written under temporary names
 (rtgel.datasets.atomic_path) and Snakemake reruns a job whose outputs it had marked incomplete
@@ -16,6 +17,7 @@ system cannot lock (flock fails), nothing is removed and Snakemake's own message
 from __future__ import annotations
 
 import fcntl
+import hashlib
 import os
 from pathlib import Path
 
@@ -71,4 +73,72 @@ def _remove_leftovers(workdir: Path, results: Path) -> list[Path]:
     for path in stale:
         path.unlink(missing_ok=True)
         removed.append(path.relative_to(workdir))
+    return removed
+
+
+# --------------------------------------------------------------------------------------------------
+# results never older than their data
+
+
+def file_checksums(paths) -> dict[str, str]:
+    """{path: sha256 of its content} of data files, each checked to be a regular file first
+    (rtgel.measurements.require_regular_file: no FIFO or device is opened). Given to a job as a
+    params entry, so that Snakemake reruns the job when a file's content changes, whatever its
+    modification time (rerun-triggers: params; docs/design.md#freshness)."""
+    from .measurements import require_regular_file
+
+    sums = {}
+    for path in paths:
+        require_regular_file(path)
+        digest = hashlib.sha256()
+        with open(path, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                digest.update(block)
+        sums[str(path)] = digest.hexdigest()
+    return sums
+
+
+#: The signature that opens an HDF5 file (the NetCDF-4 files of rtgel.datasets).
+HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+
+def dataset_damage(path) -> str | None:
+    """Why the NetCDF file `path` is damaged, or None: not HDF5 at all, or shorter than the end of
+    file its superblock records (a truncated copy). Reads the first 48 bytes only. A file in the
+    classic NetCDF format (CDF...) is not checked."""
+    path = Path(path)
+    with open(path, "rb") as f:
+        head = f.read(48)
+    if head.startswith(b"CDF"):
+        return None
+    if not head.startswith(HDF5_SIGNATURE) or len(head) < 16:
+        return "not a NetCDF-4 (HDF5) file"
+    version = head[8]
+    # superblock v0/v1: sizes at bytes 13-14, end-of-file address after base and free-space addresses
+    # from byte 24 (v1: 28); v2/v3: size of offsets at byte 9, end-of-file address after base and
+    # superblock-extension addresses from byte 12 (HDF5 file format specification, section II.A)
+    size_of_offsets = head[9] if version >= 2 else head[13]
+    start = {0: 24, 1: 28}.get(version, 12)
+    field = head[start + 2 * size_of_offsets : start + 3 * size_of_offsets]
+    if size_of_offsets not in (4, 8) or len(field) < size_of_offsets:
+        return "not a NetCDF-4 (HDF5) file"
+    end = int.from_bytes(field, "little")
+    size = path.stat().st_size
+    return f"truncated: {size} of its {end} bytes" if size < end else None
+
+
+def remove_damaged_datasets(results="results", workdir=".") -> list[tuple[Path, str]]:
+    """Remove the damaged NetCDF files under `results` (dataset_damage), so that Snakemake remakes
+    them as missing outputs; returns each with the reason. The workflow writes every file
+    atomically (rtgel.datasets), so a damaged one is no write in progress but a copy or disk gone
+    wrong, and no job can use it."""
+    removed = []
+    for root, _, files in os.walk(Path(workdir) / results):
+        for name in sorted(files):
+            path = Path(root) / name
+            if name.endswith(".nc") and not name.startswith(".") and path.is_file():
+                reason = dataset_damage(path)
+                if reason is not None:
+                    path.unlink(missing_ok=True)
+                    removed.append((path.relative_to(workdir), reason))
     return removed

@@ -4,6 +4,9 @@ import json
 from pathlib import Path
 
 from rtgel.archive import write_archive
+from rtgel.joblog import job_log
+
+job_log(snakemake)
 
 # the rtgel checkout this script belongs to (Snakemake sets __file__ to the real script path)
 repo = Path(__file__).resolve().parents[1]

@@ -8,6 +8,9 @@ from pathlib import Path
 
 from rtgel.compare import Tolerances, compare
 from rtgel.datasets import atomic_path
+from rtgel.joblog import job_log
+
+job_log(snakemake)
 
 tol = Tolerances.from_config(snakemake.params.tolerances)
 rows, md, table = compare(snakemake.input.archive, snakemake.input.reference, tol)

@@ -9,9 +9,10 @@ from rtgel.datasets import write_dataset
 from rtgel.fem.curves import alpha_grid
 from rtgel.fem3d.check import check_dataset
 from rtgel.fem3d.wedge import WedgeSpec
+from rtgel.joblog import job_log
 from rtgel.pendant import pendant_drop
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(message)s", force=True)
+job_log(snakemake)
 cfg, shapes = snakemake.params.fem3d, snakemake.params.shapes
 import ngsolve  # noqa: E402  (after the log is set up: the job's threads)
 

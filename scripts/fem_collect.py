@@ -4,8 +4,9 @@ import logging
 
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.fem.curves import collect_curves
+from rtgel.joblog import job_log
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(message)s", force=True)
+job_log(snakemake)
 ds = collect_curves([read_dataset(p) for p in snakemake.input.curves], read_dataset(snakemake.input.shapes))
 for h, msg, amax in zip(ds.h0_over_lc.values, ds.message.values, ds.max_alpha_reached.values):
     logging.info("h0/l_c = %.4f: max alpha %g; %s", h, amax, msg)

@@ -6,9 +6,10 @@ import time
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.config import element_from_config, settings_from_config
 from rtgel.fem.curves import alpha_grid, solve_drop
+from rtgel.joblog import job_log
 from rtgel.pendant import select_shape
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(message)s", force=True)
+job_log(snakemake)
 cfg = snakemake.params.fem
 key = snakemake.wildcards.key
 r, z, h0, beta = select_shape(read_dataset(snakemake.input.shapes), key)

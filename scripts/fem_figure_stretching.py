@@ -4,8 +4,9 @@ import logging
 
 from rtgel.datasets import write_dataset
 from rtgel.fem import figure_drops
+from rtgel.joblog import job_log
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, format="%(message)s", force=True)
+job_log(snakemake)
 p = snakemake.params
 fig = p.figure
 ds = figure_drops.stepped_drops(

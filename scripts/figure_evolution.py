@@ -1,7 +1,10 @@
 """Rule figure_evolution: Fig. 4F (the predicted hair distribution of Eq. 4 as alpha~ grows); config plotting.evolution."""
 
 from rtgel.datasets import read_dataset
+from rtgel.joblog import job_log
 from rtgel.plotting import evolution, style
+
+job_log(snakemake)
 
 p = snakemake.params
 initial = read_dataset(snakemake.input.initial)

@@ -1,7 +1,10 @@
 """Rule figure_lambda_alpha: stretch against dimensionless gravity for the drop family (Fig. 3); config plotting.lambda_alpha."""
 
 from rtgel.datasets import read_dataset
+from rtgel.joblog import job_log
 from rtgel.plotting import lambda_alpha, style
+
+job_log(snakemake)
 
 plotting = snakemake.params.plotting
 measured = lambda_alpha.read_measured(snakemake.input.measured[0]) if snakemake.input.measured else None

@@ -13,7 +13,10 @@ from rtgel import stats
 from rtgel.datasets import atomic_path, read_dataset, write_dataset
 from rtgel.estimates import require_estimate
 from rtgel.fits import MODELS, fit_pattern, pattern_tables, process_numbers, select_beta
+from rtgel.joblog import job_log
 from rtgel.measurements import MIN_FIT_HEIGHTS, read_heights
+
+job_log(snakemake)
 
 p = snakemake.params
 cfg = p.fit

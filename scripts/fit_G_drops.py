@@ -6,7 +6,10 @@ import pandas as pd
 
 from rtgel import calibration
 from rtgel.datasets import atomic_path, write_dataset
+from rtgel.joblog import job_log
 from rtgel.params import Experiment
+
+job_log(snakemake)
 
 p = snakemake.params
 name = snakemake.wildcards.stretched

@@ -5,6 +5,9 @@ import pandas as pd
 from rtgel import stats
 from rtgel.datasets import atomic_path, read_dataset, write_dataset
 from rtgel.fits import beta_fits
+from rtgel.joblog import job_log
+
+job_log(snakemake)
 
 cfg = snakemake.params.fit
 if snakemake.input.initial:

@@ -5,7 +5,10 @@ import pandas as pd
 from rtgel import stats
 from rtgel.datasets import atomic_path, read_dataset, write_dataset
 from rtgel.fits import initial_fit_dataset, process_numbers
+from rtgel.joblog import job_log
 from rtgel.measurements import MIN_FIT_HEIGHTS, read_heights
+
+job_log(snakemake)
 
 p = snakemake.params
 name = snakemake.wildcards.dataset

@@ -3,6 +3,9 @@
 import pandas as pd
 
 from rtgel.datasets import atomic_path
+from rtgel.joblog import job_log
+
+job_log(snakemake)
 
 tables = [pd.read_csv(f) for f in [*snakemake.input.initial, snakemake.input.beta, *snakemake.input.hairs, *snakemake.input.drops]]
 with atomic_path(snakemake.output[0]) as tmp:

@@ -4,6 +4,9 @@ import numpy as np
 
 from rtgel import instability
 from rtgel.datasets import atomic_path, write_dataset
+from rtgel.joblog import job_log
+
+job_log(snakemake)
 
 p = snakemake.params
 eta = p.instability["viscosity_Pa_s"]

@@ -2,7 +2,10 @@
 
 from rtgel import pendant
 from rtgel.datasets import write_dataset
+from rtgel.joblog import job_log
 from rtgel.pendant import family_dataset
+
+job_log(snakemake)
 
 cfg = snakemake.params.shapes
 h0_values = list(cfg["h0_over_lc"])

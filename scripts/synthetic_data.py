@@ -4,7 +4,10 @@ import xarray as xr
 
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.fits import SYNTHETIC_NOTE, heights_dataset, synthetic_sets
+from rtgel.joblog import job_log
 from rtgel.measurements import write_heights
+
+job_log(snakemake)
 
 cfg = snakemake.params.synthetic
 cut = float(read_dataset(snakemake.input.shapes).attrs["stability_limit_h0_over_lc"])

@@ -1,7 +1,7 @@
 """Bad config values stop the workflow at start-up, naming the key (before any job runs).
 
-The start-up checks are Snakemake's schema validation (workflow/schemas/config.schema.yaml, with
-jsonschema's draft 2020-12 validator) and rtgel.config.check_config (called from
+The start-up checks are the schema validation (workflow/schemas/config.schema.yaml, read strictly by
+rtgel.config_values.apply_schema from the Snakefile) and rtgel.config.check_config (called from
 workflow/rules/common.smk); the fast tests call both the same way, without a workflow (the schema
 parsed once). The slow ones run `snakemake --dry-run` to show the same messages there.
 """
@@ -16,7 +16,7 @@ from jsonschema import Draft202012Validator
 from conftest import ROOT, run_snakemake
 from conftest import tiny_config as _tiny_config
 from rtgel.config import check_config
-from rtgel.config_values import check_config_files, key_path
+from rtgel.config_values import apply_schema, check_config_files, key_path
 
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 NAN, INF = float("nan"), float("inf")
@@ -38,9 +38,9 @@ def tiny_config():
 
 
 def start_up(cfg):
-    """What the workflow does with a config before any job: validate against the schema (the validator
-    Snakemake's `validate` uses), then cross-check."""
-    _schema_validator().validate(cfg)
+    """What the workflow does with a config before any job (the Snakefile): validate against the schema
+    with its defaults (rtgel.config_values.apply_schema), then cross-check."""
+    apply_schema(cfg)
     check_config(cfg)
 
 

@@ -141,12 +141,13 @@ def test_bad_measurement_file_is_named_with_its_row(tmp_path):
 
 def test_each_measurement_file_is_read_once(tmp_path, monkeypatch):
     import rtgel.config as config_module
+    import rtgel.measurements as measurements_module  # rtgel.config imports its reader when it needs it
 
     cfg = _config()
     cfg["measurements"] = [_hairs(tmp_path, "a"), _hairs(tmp_path, "b"), _hairs(tmp_path, "c", kind="drops")]
     reads = []
-    real = config_module.read_heights
-    monkeypatch.setattr(config_module, "read_heights", lambda path, **kw: reads.append(path) or real(path, **kw))
+    real = measurements_module.read_heights
+    monkeypatch.setattr(measurements_module, "read_heights", lambda path, **kw: reads.append(path) or real(path, **kw))
     config_module.check_config(cfg)
     assert sorted(reads) == sorted(m["path"] for m in cfg["measurements"])
 

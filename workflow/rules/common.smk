@@ -2,7 +2,7 @@
 # The config's logic (cross-checks, process parameters, data sets) is tested Python in rtgel.config.
 
 from rtgel.archive import is_dataset_path
-from rtgel.config_values import check_config_files
+from rtgel.runs import file_checksums
 from rtgel.config import (
     check_config,
     drop_sets,
@@ -34,8 +34,36 @@ COMPARE = f"{RESULTS}/compare"
 REPORT = "../report"
 
 
-check_config_files(workflow.configfiles)
 check_config(config)
+
+
+# Params that decide which jobs rerun (docs/design.md#freshness): a job's params hold what its result
+# depends on, and only that: the checksums of the data files it reads (so new content reruns it
+# whatever its modification time), settings in a canonical order, no thread counts.
+
+
+def data_checksums(paths):
+    """{path: sha256} of the data files among `paths` (those outside results/, which Snakemake tracks)."""
+    return file_checksums(p for p in paths if not str(p).startswith(f"{RESULTS}/"))
+
+
+def heights_checksum(wildcards):
+    return data_checksums([heights_input(wildcards)])
+
+
+def stretched_drops_checksum(wildcards):
+    return data_checksums([stretched_drops_input(wildcards)])
+
+
+def shapes_params():
+    """The shape settings with the drops sorted: the shapes job computes the sorted family, so the
+    order they are written in changes no job."""
+    return {**config["shapes"], "h0_over_lc": sorted(config["shapes"]["h0_over_lc"])}
+
+
+def without_threads(section):
+    """A FEM section without its thread count, which changes how fast a job runs, not its result."""
+    return {k: v for k, v in config[section].items() if k != "threads"}
 
 
 # Finite elements (rules/fem.smk).

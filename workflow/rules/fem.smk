@@ -14,7 +14,7 @@ rule fem:
     log:
         f"{LOGS}/fem/{{key}}.log",
     params:
-        fem=config["fem"],
+        fem=without_threads("fem"),
     threads: config["fem"]["threads"]
     resources:
         mem_mb=1000,
@@ -32,7 +32,7 @@ rule fem_collect:
     log:
         f"{LOGS}/fem_collect.log",
     params:
-        fem=config["fem"],
+        fem=without_threads("fem"),
     script:
         "../../scripts/fem_collect.py"
 

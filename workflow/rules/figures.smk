@@ -39,6 +39,7 @@ rule figure_lambda_alpha:
         f"{LOGS}/figure_lambda_alpha.log",
     params:
         plotting=figure_plotting("lambda_alpha"),
+        data=data_checksums(figure_measured("lambda_alpha")),
     script:
         "../../scripts/figure_lambda_alpha.py"
 
@@ -79,6 +80,7 @@ rule figure_stretching:
         f"{LOGS}/figure_stretching.log",
     params:
         plotting=figure_plotting("stretching"),
+        data=data_checksums(figure_measured("stretching")),
     script:
         "../../scripts/figure_stretching.py"
 

@@ -39,6 +39,7 @@ rule fit_initial:
         spec=spec_param,
         experiment=experiment_param,
         cut=config["fit"]["cut_at_stability_limit"],
+        data=heights_checksum,
     script:
         "../../scripts/fit_initial.py"
 
@@ -80,6 +81,7 @@ rule fit_G:
         experiment=experiment_param,
         fit=config["fit"],
         truth=truth_param,
+        data=heights_checksum,
     script:
         "../../scripts/fit_G.py"
 
@@ -98,6 +100,7 @@ rule fit_G_drops:
     params:
         drops=stretched_drops_param,
         level=config["fit"]["ci_level"],
+        data=stretched_drops_checksum,
     script:
         "../../scripts/fit_G_drops.py"
 

@@ -7,7 +7,7 @@ rule shapes:
     log:
         f"{LOGS}/shapes.log",
     params:
-        shapes=config["shapes"],
+        shapes=shapes_params(),
     script:
         "../../scripts/shapes.py"
 

@@ -10,6 +10,17 @@ $defs:
   positive:
     type: number
     exclusiveMinimum: 0
+  # A drop of the stable family (Eq. 5): at least 0.01 l_c (below, the shape integration from the
+  # apex fails and no mesh resolves the drop), at most the stability limit h0 = 2.1528 l_c.
+  drop_height: {type: number, minimum: 0.01, maximum: 2.1528, description: "a drop height h0/l_c of the stable family, in [0.01, 2.1528]"}
+  drop_heights: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/drop_height"}}
+  # A name that becomes part of a file name (results/fits/G_<name>.nc, results/archive/<name>.tar.gz):
+  # ASCII letters, digits, _ and -, at most 64 characters.
+  file_name:
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_-]{0,63}$"
+    description: "a name that becomes a file name: ASCII letters, digits, _ and -, starting with a letter or digit, at most 64 characters"
+  fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "a number in (0, 1)"}
 
 properties:
   melts:
@@ -32,6 +43,7 @@ properties:
   experiments:
     type: object
     minProperties: 1
+    propertyNames: {$ref: "#/$defs/file_name"}
     additionalProperties:
       type: object
       additionalProperties: false
@@ -62,11 +74,7 @@ properties:
     additionalProperties: false
     required: [h0_over_lc, include_stability_limit, n_profile_points, rtol]
     properties:
-      h0_over_lc:
-        type: array
-        minItems: 1
-        uniqueItems: true
-        items: {type: number, exclusiveMinimum: 0, maximum: 2.1528, description: "at most the stability limit h0 = 2.1528 l_c"}
+      h0_over_lc: {$ref: "#/$defs/drop_heights"}
       include_stability_limit: {type: boolean}
       n_profile_points: {type: integer, minimum: 11}
       rtol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4}
@@ -77,7 +85,7 @@ properties:
     required: [seed, beta, cut_at_stability_limit, initial, patterns]
     properties:
       seed: {type: integer, minimum: 0}
-      beta: {type: number, exclusiveMinimum: 0, maximum: 1}
+      beta: {$ref: "#/$defs/fraction", description: "beta of Eq. 2"}
       cut_at_stability_limit: {type: boolean}
       initial:
         type: object
@@ -90,6 +98,7 @@ properties:
       patterns:
         type: object
         description: stretched patterns, keyed by an experiment name
+        propertyNames: {$ref: "#/$defs/file_name"}
         additionalProperties:
           type: object
           additionalProperties: false
@@ -109,7 +118,7 @@ properties:
       initial: {type: string, minLength: 1}
       cut_at_stability_limit: {type: boolean}
       beta_source: {enum: [shapes, fem, value]}
-      beta_value: {type: number, exclusiveMinimum: 0, maximum: 1}
+      beta_value: {$ref: "#/$defs/fraction", description: "beta of Eq. 2"}
       beta_reference_h0: {enum: [mode, median, lc]}
       use_fem: {type: boolean}
       fem_alpha_range:
@@ -119,7 +128,7 @@ properties:
         increasing: true
         items: {type: number, minimum: 0}
       fem_extrapolate: {enum: [none, eq3]}
-      ci_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      ci_level: {type: number, minimum: 0.5, exclusiveMaximum: 1, description: "confidence level of the intervals, in [0.5, 1)"}
       alpha_tilde_bounds:
         type: array
         minItems: 2
@@ -146,7 +155,10 @@ properties:
       additionalProperties: false
       required: [name, path, kind, experiment]
       properties:
-        name: {type: string, pattern: "^(?!synthetic_|drops_)[A-Za-z0-9][A-Za-z0-9_-]*$"}
+        name:
+          allOf:
+            - {$ref: "#/$defs/file_name"}
+            - {pattern: "^(?!synthetic_|drops_)", description: "not starting with synthetic_ or drops_ (the workflow's own sets)"}
         path: {type: string, minLength: 1}
         kind:
           enum: [hairs, drops, stretched_drops]
@@ -156,8 +168,7 @@ properties:
         unit: {type: string, description: "lc (h/l_c), m, mm or um"}
         initial: {type: string, description: drop set for mu, sigma (default fit.initial)}
         rel_err:
-          type: number
-          exclusiveMinimum: 0
+          $ref: "#/$defs/fraction"
           description: "stretched_drops: sd of h0 and h relative to the value where the file has no error columns (default rtgel.calibration.DEFAULT_REL_ERR = 0.03)"
 
   fem:
@@ -241,7 +252,7 @@ properties:
     additionalProperties: false
     required: [h0_over_lc, alpha_max, alpha_step, film_height, mesh, threads]
     properties:
-      h0_over_lc: {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+      h0_over_lc: {$ref: "#/$defs/drop_heights"}
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
       film_height: {$ref: "#/$defs/positive"}
@@ -274,11 +285,7 @@ properties:
           experiment: {type: string, description: "an experiments key with omega2_rpm"}
           G_from: {type: string, description: "a hair set (synthetic_<pattern> or a measurement of kind hairs)"}
           G_fit: {enum: [eq3, fem]}
-          h0_over_lc:
-            type: array
-            minItems: 1
-            uniqueItems: true
-            items: {type: number, exclusiveMinimum: 0, maximum: 2.1528}
+          h0_over_lc: {$ref: "#/$defs/drop_heights"}
           n_load: {type: integer, minimum: 2}
       stretching:
         type: object
@@ -292,11 +299,7 @@ properties:
             minItems: 1
             uniqueItems: true
             items: {$ref: "#/$defs/positive"}
-          h0_over_lc:
-            type: array
-            minItems: 1
-            uniqueItems: true
-            items: {type: number, exclusiveMinimum: 0, maximum: 2.1528}
+          h0_over_lc: {$ref: "#/$defs/drop_heights"}
           n_omega: {type: integer, minimum: 2}
           measured: {type: [string, "null"], minLength: 1, description: "CSV with columns drop, omega_rpm, h_mm"}
       lambda_alpha:
@@ -364,14 +367,17 @@ properties:
     additionalProperties: false
     required: [name, reference, compare]
     properties:
-      name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$", description: archive file name without .tar.gz}
+      name:
+        type: string
+        pattern: "^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$"
+        description: "archive file name without .tar.gz: ASCII letters, digits, ., _ and -, starting with a letter or digit, at most 64 characters"
       reference: {type: [string, "null"], minLength: 1, description: reference archive or results folder}
       compare:
         type: object
         additionalProperties: false
         required: [rtol, atol]
         properties:
-          rtol: {type: number, minimum: 0}
+          rtol: {type: number, minimum: 0, exclusiveMaximum: 1, description: "relative tolerance, in [0, 1)"}
           atol: {type: number, minimum: 0}
           variables:
             type: object
@@ -379,5 +385,5 @@ properties:
               type: object
               additionalProperties: false
               properties:
-                rtol: {type: number, minimum: 0}
+                rtol: {type: number, minimum: 0, exclusiveMaximum: 1}
                 atol: {type: number, minimum: 0}

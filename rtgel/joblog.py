@@ -1,0 +1,51 @@
+"""A job's log file holds what the job did and what went wrong (results/logs/<rule>.log).
+
+Snakemake's `script:` directive runs each rule's script in its own Python process and leaves the
+log file to it: a script that only logs on success leaves an empty log, and a traceback goes to the
+terminal alone. ``job_log(snakemake)``, the first call of every script in scripts/, sends the job's
+logging and warnings to its log, writes there the data files the job read with their checksums
+(its params entry ``data``, rtgel.runs.file_checksums) and, when the process ends, either the
+traceback of the exception that ended it or a closing line with the outputs and the CPU time.
+"""
+
+from __future__ import annotations
+
+import atexit
+import logging
+import resource
+import sys
+import time
+import traceback
+
+#: The logger of the job's own lines (the rest of rtgel logs under its module names).
+LOGGER = "rtgel.job"
+
+
+def job_log(snakemake) -> logging.Logger:
+    """Set up the log of the Snakemake job `snakemake` (the object a rule's script is given) and
+    return its logger. Call once, at the start of the script."""
+    logging.basicConfig(filename=snakemake.log[0], filemode="w", level=logging.INFO, format="%(message)s", force=True)
+    logging.captureWarnings(True)
+    log = logging.getLogger(LOGGER)
+    wildcards = ", ".join(f"{k}={v}" for k, v in dict(snakemake.wildcards.items()).items())
+    log.info("rule %s%s", snakemake.rule, f" ({wildcards})" if wildcards else "")
+    for path, digest in (getattr(snakemake.params, "data", None) or {}).items():
+        log.info("data file %s, sha256 %s", path, digest)
+    state = {"failed": False, "cpu": time.process_time()}
+    previous = sys.excepthook
+
+    def log_failure(kind, value, tb):
+        state["failed"] = True
+        log.error("failed:\n%s", "".join(traceback.format_exception(kind, value, tb)).rstrip())
+        logging.shutdown()
+        previous(kind, value, tb)
+
+    def log_end():
+        if not state["failed"]:
+            peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+            log.info("done: %s; %.2f s CPU, peak memory %.0f MB", ", ".join(map(str, snakemake.output)),
+                     time.process_time() - state["cpu"], peak_mb)
+
+    sys.excepthook = log_failure
+    atexit.register(log_end)
+    return log

@@ -1,0 +1,304 @@
+"""No config can exhaust the machine, and every section is checked like the best-checked one.
+
+Start-up refuses, by dotted key and with its estimate, every job larger than its limit
+(rtgel.config_limits); `fem3d`, `figures`, `archive` and `plotting` get the range, stable-family,
+grid and duplicate checks of `shapes` and `fem`; names that become file names a safe character set
+and a length; colours and colormaps are matplotlib's; a config's error text is bounded
+(rtgel.config_values). The estimates are checked against the meshes netgen makes, and the constants
+they use against the library they stand for.
+"""
+
+import math
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+import yaml
+
+from conftest import run_snakemake
+from test_bad_input_config import edited, refusal, start_up, tiny_config
+from rtgel import config_limits
+from rtgel.config_values import MAX_QUOTED, apply_schema, check_values
+
+
+def _set(cfg, path, value):
+    node = cfg
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return cfg
+
+
+# ------------------------------------------------------------------ principle 3: job sizes
+
+
+@pytest.mark.parametrize("edit, words", [
+    # the issue's probes
+    (lambda c: c["fem"]["mesh"].update(maxh_rel=1e-4, maxh_max=1e-4, maxh_min=1e-4), ["fem.mesh", "triangles", "30000"]),
+    (lambda c: c["fem"].update(alpha_max=1e9, alpha_step=1.0, save_alpha=[]), ["fem.alpha_max", "fem.alpha_step", "1e+09"]),
+    (lambda c: c["fem"].update(alpha_max=2e8, alpha_step=1.0, save_alpha=[]), ["fem.alpha_max", "2e+08"]),
+    (lambda c: c["plotting"].update(dpi=100000), ["plotting.dpi", "pixels"]),
+    # the same principle over every size a config sets
+    (lambda c: c["fem3d"].update(mesh={"h_drop_rel": 1e-3, "h_min": 1e-3, "h_max": 1e-3}), ["fem3d.mesh", "tetrahedra"]),
+    (lambda c: c["fem3d"].update(alpha_max=1e6, alpha_step=1.0), ["fem3d.alpha_max", "fem3d.alpha_step"]),
+    (lambda c: c["fem"]["mesh"].update(root_zone_r=0.5, root_zone_z=0.5, refine_root_zone=1e-4, root_zone_hmin=0.0),
+     ["fem.mesh", "triangles"]),
+    (lambda c: c["synthetic"]["initial"].update(n=10**9), ["synthetic.initial.n", "synthetic drops"]),
+    (lambda c: c["synthetic"]["patterns"]["fig4b_vps8"].update(n=10**9), ["synthetic.patterns.fig4b_vps8.n"]),
+    (lambda c: c["shapes"].update(n_profile_points=10**9), ["shapes.n_profile_points"]),
+    (lambda c: c["instability"].update(n_omega1=10**9), ["instability.n_omega1"]),
+    (lambda c: c["figures"]["drop_to_hair"].update(n_load=10**7), ["figures.drop_to_hair.n_load"]),
+    (lambda c: c["figures"]["stretching"].update(n_omega=10**7), ["figures.stretching.n_omega"]),
+    (lambda c: c["plotting"]["hairs"].update(n_curve_points=10**9), ["plotting.hairs.n_curve_points"]),
+    (lambda c: c["plotting"]["evolution"].update(n_curves=10**8), ["plotting.evolution.n_curves"]),
+    (lambda c: c["shapes"].update(h0_over_lc=[0.01 + 0.002 * i for i in range(500)]), ["shapes.h0_over_lc", "FEM job"]),
+])
+def test_a_job_too_large_for_the_machine_is_refused_by_key_with_its_estimate(edit, words):
+    """Before: 1e-4 meshes ran out of memory (std::bad_alloc at 4 GB), alpha_max 1e9 gave a MemoryError
+    naming no key, 2e8 took 3.3 GB in the dry run, dpi 100000 killed the figure job."""
+    cfg = tiny_config()
+    edit(cfg)
+    msg = refusal(cfg)
+    assert all(w in msg for w in words) and "about" in msg, msg
+
+
+def test_the_checks_of_the_sizes_allow_the_shipped_and_a_fine_mesh():
+    """The limits refuse only what exhausts the machine: the shipped config, and a mesh four times finer than
+    the default (the convergence studies' finest, docs/physics.md), pass."""
+    from conftest import load_config
+
+    start_up(load_config())
+    cfg = load_config()
+    cfg["fem"]["mesh"].update(maxh_rel=0.15 / 4, maxh_max=0.25 / 4, maxh_min=0.05 / 4, film_layers=4)
+    config_limits.check_job_sizes(cfg)
+
+
+@pytest.mark.parametrize("spec, h0", [
+    ({"maxh_rel": 0.05, "maxh_max": 0.05, "maxh_min": 0.02}, 1.0),
+    ({"maxh_rel": 0.05, "maxh_max": 0.05, "maxh_min": 0.02}, 2.1),
+    ({"maxh_rel": 0.04, "maxh_max": 0.04, "maxh_min": 0.02, "film_layers": 2}, 0.25),
+])
+def test_the_mesh_estimate_is_within_a_factor_two_of_netgens_mesh(spec, h0):
+    """Independent of the estimate: the triangles netgen actually makes for the drop's cell (rtgel.fem.cell)
+    on meshes fine enough to matter. The estimate may err high (it refuses early), never far."""
+    from rtgel import pendant
+    from rtgel.fem.cell import CELL_RADIUS, FILM_HEIGHT, MeshSpec, drop_cell
+
+    mesh = {**{k: v for k, v in vars(MeshSpec()).items()}, **spec}
+    actual = drop_cell(pendant.pendant_drop(h0, 101), FILM_HEIGHT, CELL_RADIUS, MeshSpec(**mesh)).mesh.ne
+    estimate = config_limits.cell_elements(mesh, h0, FILM_HEIGHT, CELL_RADIUS)
+    assert 0.8 <= estimate / actual <= 2.0, (estimate, actual)
+
+
+@pytest.mark.slow
+def test_the_3d_estimate_is_within_a_factor_two_of_netgens_wedge():
+    """Independent of the estimate: the tetrahedra of the default wedge netgen makes (rtgel.fem3d.wedge)."""
+    from rtgel import pendant
+    from rtgel.fem3d.wedge import WedgeSpec, build_wedge
+
+    drop = pendant.pendant_drop(1.0, 101)
+    actual = build_wedge(drop.r, drop.z, spec=WedgeSpec()).mesh.ne
+    estimate = config_limits.wedge_elements({}, 1.0, 0.05, config_limits.DEFAULT_CELL_RADIUS)
+    assert 0.8 <= estimate / actual <= 2.0, (estimate, actual)
+
+
+def test_the_estimates_constants_are_the_librarys():
+    """The numbers rtgel.config_limits keeps (so that start-up imports neither netgen nor scipy) agree with
+    the library: the WedgeSpec defaults, the cell radius pi sqrt(2), the stability limit of Eq. 5 (to the
+    schema's four decimals) and the widest foot, the first zero of J1 (the flat-drop limit of Eq. 5)."""
+    from scipy.special import jn_zeros
+
+    from rtgel import pendant
+    from rtgel.fem.cell import CELL_RADIUS
+    from rtgel.fem3d.wedge import WedgeSpec
+
+    assert {k: getattr(WedgeSpec(), k) for k in config_limits.WEDGE_SPEC_DEFAULTS} == config_limits.WEDGE_SPEC_DEFAULTS
+    assert config_limits.DEFAULT_CELL_RADIUS == pytest.approx(CELL_RADIUS, rel=1e-12)
+    assert config_limits.STABILITY_LIMIT_H0 == pytest.approx(pendant.stability_limit().h0, abs=1e-4)
+    assert config_limits.MAX_FOOT_RADIUS == pytest.approx(jn_zeros(1, 1)[0], abs=1e-4)
+    assert pendant.pendant_drop(0.01, 51).r[-1] <= config_limits.MAX_FOOT_RADIUS + 1e-4
+
+
+def test_a_drop_too_small_to_solve_is_refused_by_key():
+    """Before: shapes.h0_over_lc [1e-9, ...] ended in a brentq traceback in the shapes job."""
+    for path in [("shapes", "h0_over_lc"), ("fem3d", "h0_over_lc"), ("figures", "drop_to_hair", "h0_over_lc"),
+                 ("figures", "stretching", "h0_over_lc")]:
+        msg = refusal(edited(path, [1e-9, 1.0]))
+        assert "0.01" in msg and path[-1] in msg, msg
+
+
+def test_the_smallest_drop_allowed_is_solved():
+    """The floor 0.01 l_c is one the shape integration (Eq. 5) reaches: its profile ends on the film."""
+    from rtgel import pendant
+
+    drop = pendant.pendant_drop(0.01, 51)
+    assert drop.z[0] == pytest.approx(0.01, rel=1e-6) and abs(drop.z[-1]) < 1e-9
+
+
+# ------------------------------------------------------------------ principle 3: a config's error text is bounded
+
+
+ALIAS_BOMB = textwrap.dedent("""\
+    a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
+    b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]
+    c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b]
+    d: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c]
+    e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d]
+    f: &f [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]
+    g: &g [*f, *f, *f, *f, *f, *f, *f, *f, *f, *f]
+    """)
+
+
+def test_a_yaml_alias_bomb_is_refused_in_few_words():
+    """Before: refused, but with 19 MB of expanded config in the message. 10^7 values, counted up to the limit."""
+    cfg = {**tiny_config(), "melts": {"x": {"gamma_N_per_m": yaml.safe_load(ALIAS_BOMB)["g"], "rho_kg_per_m3": 1.0}}}
+    with pytest.raises(ValueError) as info:
+        check_values(cfg)
+    assert "more than 100000 values" in str(info.value) and len(str(info.value)) < 500
+
+
+@pytest.mark.parametrize("path, value", [
+    (("fit", "alpha_tilde_bounds"), [0.001 * (i + 1) for i in range(50000)][::-1]),
+    (("experiments", "fig1_vps8", "melt"), ["VPS-8"] * 50000),
+    (("archive", "name"), "x" * 50000),
+])
+def test_every_config_message_is_bounded_whatever_the_value(path, value):
+    """A huge value in any key is named, and quoted in a few hundred characters at most."""
+    msg = refusal(_set(tiny_config(), path, value))
+    assert ".".join(map(str, path)) in msg and len(msg) < 4 * MAX_QUOTED + 300, msg[:1000]
+
+
+@pytest.mark.slow
+def test_the_workflow_refuses_an_alias_bomb_in_few_words(tmp_path):
+    """The same at `snakemake -n`: the config file itself carries the bomb; the output stays small."""
+    text = yaml.safe_dump(tiny_config(), sort_keys=False) + ALIAS_BOMB
+    (tmp_path / "config.yaml").write_text(text)
+    cmd = [sys.executable, "-m", "snakemake", "-n", "-s", str(run_snakemake.__globals__["SNAKEFILE"]), "-d", str(tmp_path),
+           "--configfile", str(tmp_path / "config.yaml"), "--cores", "1"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert proc.returncode != 0 and "values" in proc.stderr and len(proc.stdout + proc.stderr) < 20_000
+
+
+# ------------------------------------------------------------------ principle 3: no FIFO or device as a data file
+
+
+def _hairs(path, name="mine"):
+    return {"name": name, "path": str(path), "kind": "hairs", "experiment": "fig1_vps8"}
+
+
+def _refused_in_a_subprocess(cfg, tmp_path):
+    """check_config in a child (so a reader that waits on a FIFO fails the test instead of hanging it)."""
+    cfg_path = tmp_path / "cfg.yaml"
+    cfg_path.write_text(yaml.safe_dump(cfg))
+    code = "import sys, yaml; from rtgel.config import check_config; check_config(yaml.safe_load(open(sys.argv[1])))"
+    proc = subprocess.run([sys.executable, "-c", code, str(cfg_path)], capture_output=True, text=True, timeout=60)
+    assert proc.returncode != 0
+    return proc.stderr.strip().splitlines()[-1]
+
+
+def test_a_fifo_or_device_as_a_measurement_file_is_refused(tmp_path):
+    """Before: read as a file (a FIFO waits for a writer for ever; /dev/zero never ends)."""
+    fifo = tmp_path / "hairs.csv"
+    os.mkfifo(fifo)
+    cfg = tiny_config()
+    cfg["measurements"] = [_hairs(fifo)]
+    assert "is a FIFO (named pipe), not a regular file" in _refused_in_a_subprocess(cfg, tmp_path)
+    cfg["measurements"] = [_hairs("/dev/zero")]
+    assert "/dev/zero: is a character device" in _refused_in_a_subprocess(cfg, tmp_path)
+
+
+def test_a_fifo_as_a_figures_measured_file_is_refused_by_key(tmp_path):
+    fifo = tmp_path / "measured.csv"
+    os.mkfifo(fifo)
+    cfg = tiny_config()
+    cfg["figures"]["lambda_alpha"]["measured"] = str(fifo)
+    msg = _refused_in_a_subprocess(cfg, tmp_path)
+    assert "figures.lambda_alpha.measured" in msg and "FIFO" in msg, msg
+
+
+def test_a_measurement_file_too_large_is_refused_unread(tmp_path, monkeypatch):
+    """The size is read from stat, before any byte (a 256 MiB limit; here lowered to 10 bytes)."""
+    from rtgel import measurements
+
+    path = tmp_path / "h.csv"
+    path.write_text("h_over_lc\n1.0\n1.2\n")
+    with pytest.raises(measurements.MeasurementError, match="more than the 10"):
+        measurements.require_regular_file(path, max_bytes=10)
+
+
+# ------------------------------------------------------------------ principle 4: every section checked alike
+
+
+@pytest.mark.parametrize("edit, words", [
+    (lambda c: c["fem3d"].update(h0_over_lc=[1.0, 3.0]), ["fem3d.h0_over_lc[1]", "2.1528"]),
+    (lambda c: c["fem3d"].update(h0_over_lc=[1.0, 1.0]), ["fem3d.h0_over_lc", "non-unique"]),
+    (lambda c: c["fem3d"].update(alpha_max=8.5, alpha_step=1.0), ["fem3d.alpha_max", "multiple of", "fem3d.alpha_step"]),
+    (lambda c: c["fem3d"].update(mesh={"h_min": 0.2, "h_max": 0.1}), ["fem3d.mesh.h_min", "fem3d.mesh.h_max"]),
+    (lambda c: c["fem3d"].update(film_height=float("nan")), ["fem3d.film_height", "finite"]),
+    (lambda c: c["figures"]["stretching"].update(h0_over_lc=[0.75, 2.5]), ["figures.stretching.h0_over_lc[1]", "2.1528"]),
+    (lambda c: c["plotting"].update(colormap="no_such_map"), ["plotting.colormap", "'no_such_map'", "colormap"]),
+    (lambda c: c["plotting"]["stretching"].update(energy_colormap="magmaa"), ["plotting.stretching.energy_colormap"]),
+    (lambda c: c["plotting"]["axisymmetry_check"].update(energy_colormap="x"), ["plotting.axisymmetry_check.energy_colormap"]),
+    (lambda c: c["plotting"]["drop_to_hair"].update(fill_color="not-a-colour"), ["plotting.drop_to_hair.fill_color", "colour"]),
+    (lambda c: c["archive"]["compare"].update(rtol=1.0), ["archive.compare.rtol", "[0, 1)"]),
+    (lambda c: c["fit"].update(ci_level=0.3), ["fit.ci_level", "[0.5, 1)"]),
+    (lambda c: c["fit"].update(beta_value=1.0), ["fit.beta_value", "(0, 1)"]),
+    (lambda c: c["synthetic"].update(beta=1.0), ["synthetic.beta", "(0, 1)"]),
+])
+def test_every_section_gets_the_checks_of_the_best_checked(edit, words):
+    """Before: fem3d h0 = 3.0 and an off-grid fem3d alpha_max passed the dry run and failed in the job;
+    an invalid colormap or fill_color ended in a matplotlib traceback in the figure job."""
+    cfg = tiny_config()
+    edit(cfg)
+    msg = refusal(cfg)
+    assert all(w in msg for w in words), msg
+
+
+def test_matplotlib_colours_and_colormaps_pass():
+    cfg = tiny_config()
+    cfg["plotting"].update(colormap="cividis")
+    cfg["plotting"]["drop_to_hair"]["fill_color"] = "tab:blue"
+    cfg["plotting"]["stretching"]["energy_colormap"] = "inferno"
+    start_up(cfg)
+
+
+NAME_KEYS = [
+    ("archive.name", lambda c, v: c["archive"].update(name=v)),
+    ("measurements[0].name", lambda c, v: c.update(measurements=[{**_hairs("h.csv"), "name": v}])),
+    ("experiments", lambda c, v: c["experiments"].update({v: dict(c["experiments"]["fig1_vps8"])})),
+    ("synthetic.patterns", lambda c, v: c["synthetic"]["patterns"].update({v: dict(c["synthetic"]["patterns"]["fig4b_vps8"])})),
+]
+
+
+@pytest.mark.parametrize("value", ["../up", "é", "x" * 300, "a/b", ".hidden"])
+@pytest.mark.parametrize("key, edit", NAME_KEYS, ids=[k for k, _ in NAME_KEYS])
+def test_a_name_that_becomes_a_path_is_refused_by_key(key, edit, value):
+    """Before: `../` and `é` passed and failed as a MissingInputException naming a file; a 300-character
+    archive.name ended in 'File name too long'."""
+    cfg = tiny_config()
+    edit(cfg, value)
+    msg = refusal(cfg)
+    assert key in msg and "64 characters" in msg, msg
+
+
+def test_names_of_64_safe_characters_pass_the_name_check():
+    cfg = tiny_config()
+    cfg["archive"]["name"] = "A" * 64
+    check_values(cfg)
+
+
+def test_apply_schema_fills_the_defaults_as_snakemakes_validate():
+    """The Snakefile's apply_schema replaces snakemake.utils.validate: the same defaults in the same places."""
+    from snakemake.utils import validate
+
+    from rtgel.config_values import SCHEMA
+
+    ours, theirs = tiny_config(), tiny_config()
+    for cfg in (ours, theirs):
+        for key in ("element", "condense", "continuation", "newton"):
+            cfg["fem"].pop(key, None)
+    apply_schema(ours)
+    validate(theirs, str(SCHEMA))
+    assert ours == theirs and ours["fem"]["element"] == "taylor_hood" and ours["fem"]["continuation"] == {}
