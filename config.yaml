@@ -107,7 +107,8 @@ measurements: []
 
 # Finite elements (paper Figs. 2-3): each seed drop on its film, axisymmetric incompressible
 # neo-Hookean, stretched by the body force alpha = rho g_eff h0 / G (rtgel.fem).
-# Lengths in l_c; alpha dimensionless.
+# Lengths in l_c; alpha dimensionless. Start-up refuses a mesh estimated at more than 30000 triangles
+# and an alpha grid of more than 2000 points (docs/design.md#job-sizes).
 fem:
   film_height: 0.05                  # film below the drops (l_c), paper Materials and Methods
   mesh:
@@ -175,7 +176,8 @@ figures:
                                   # alpha_err, lambda_err, experiment)
 
 # Plot settings (changing them reruns only figures). The top-level keys are shared by every figure;
-# each subsection belongs to one figure (changing it reruns only that figure).
+# each subsection belongs to one figure (changing it reruns only that figure). Colours and colormaps
+# are matplotlib's; dpi and column_width_in give at most 5e7 pixels per figure (docs/design.md#job-sizes).
 plotting:
   dpi: 200
   column_width_in: 3.42
@@ -207,7 +209,7 @@ plotting:
 # Archive and comparison of result sets (`snakemake archive`, `snakemake compare_reference`,
 # `python -m rtgel verify|compare`).
 archive:
-  name: rtgel-results           # results/archive/<name>.tar.gz
+  name: rtgel-results           # results/archive/<name>.tar.gz (letters, digits, . _ -; at most 64 characters)
   reference: null               # an archive (.tar.gz) or results folder to compare against, relative to the working folder
   compare:                      # a value passes if |a - b| <= atol + rtol * max(|a|, |b|)
     rtol: 1.0e-6

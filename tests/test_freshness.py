@@ -117,9 +117,15 @@ def test_order_and_threads_rerun_nothing_and_a_truncated_curve_is_remade(tmp_pat
     tiny["fem"]["threads"] = 2
     dry = run_snakemake(tmp_path, tiny, target, "-n")
     assert "Nothing to be done" in dry.stdout + dry.stderr, (dry.stdout + dry.stderr)[-3000:]
+    # the probe: a truncated curve while fem_collect has to run again (its output gone)
+    before = read_dataset(tmp_path / target)
     curve = tmp_path / "results/fem/curves/h0.5.nc"
     data = curve.read_bytes()
     curve.write_bytes(data[: len(data) // 3])
+    (tmp_path / target).unlink()
     rerun = run_snakemake(tmp_path, tiny, target)
     assert "removed results/fem/curves/h0.5.nc: truncated" in rerun.stderr
-    assert dataset_damage(curve) is None and read_dataset(tmp_path / target)["h0_over_lc"].size == 2
+    after = read_dataset(tmp_path / target)
+    assert dataset_damage(curve) is None and after["h0_over_lc"].size == 2
+    # the remade curve is the one the first run made (the same solve; tolerance for the solver's rounding)
+    np.testing.assert_allclose(after["stretch"].values, before["stretch"].values, rtol=1e-9, equal_nan=True)
