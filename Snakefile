@@ -8,7 +8,7 @@ import sys
 from snakemake.utils import min_version
 
 from rtgel.config_values import apply_schema, check_config_files
-from rtgel.runs import claim_workdir, remove_damaged_datasets
+from rtgel.runs import claim_workdir, remove_damaged_datasets, stop_note
 
 min_version("9.0")
 
@@ -39,6 +39,14 @@ if workflow.is_main_process:
         print(f"removed {leftover}, left by a run that was killed", file=sys.stderr)
     for damaged, reason in remove_damaged_datasets(RESULTS):
         print(f"removed {damaged}: {reason}; its job makes it again", file=sys.stderr)
+
+
+# Snakemake reports a run stopped by SIGTERM or Ctrl-C as failed even when no job failed: say so.
+onerror:
+    logs = [log] if isinstance(log, str) else list(log or [])  # Snakemake 9 passes a list
+    note = stop_note("".join(open(path).read() for path in logs))
+    if note:
+        print(note, file=sys.stderr)
 
 
 rule figures:

@@ -1,5 +1,6 @@
 """A workflow run's claim on its working folder, the removal of what a killed run left behind, and
-what keeps results no older than their data (checksums of data files, damaged datasets found).
+what keeps results no older than their data (checksums of data files, damaged datasets found), and
+what a run stopped by a signal says about its jobs.
 
 An interrupted job leaves nothing that looks finished: its files are written under temporary names
 (rtgel.datasets.atomic_path) and Snakemake reruns a job whose outputs it had marked incomplete
@@ -19,6 +20,7 @@ from __future__ import annotations
 import fcntl
 import hashlib
 import os
+import re
 from pathlib import Path
 
 from .datasets import is_temporary
@@ -142,3 +144,30 @@ def remove_damaged_datasets(results="results", workdir=".") -> list[tuple[Path, 
                     path.unlink(missing_ok=True)
                     removed.append((path.relative_to(workdir), reason))
     return removed
+
+
+# --------------------------------------------------------------------------------------------------
+# a run stopped by a signal
+
+
+#: What Snakemake logs once it has been asked to stop (SIGTERM, SIGINT) and waits for its running jobs.
+GRACEFUL_STOP = "Will exit after finishing currently running jobs"
+
+
+def stop_note(log_text: str) -> str | None:
+    """What to add to Snakemake's "At least one job did not complete successfully" when the run was
+    only stopped (its log: a graceful stop and no "Error in rule"): no job failed, and how much of
+    the plan was done. None when a job did fail or the run was not stopped.
+
+    Snakemake 9 ends every run stopped by SIGTERM or SIGINT that way, even when every job it started
+    finished and wrote its outputs (its scheduler reports the stop as a failure)."""
+    if GRACEFUL_STOP not in log_text or "Error in rule" in log_text:
+        return None
+    steps = re.findall(r"^(\d+) of (\d+) steps", log_text, flags=re.MULTILINE)
+    done, total = map(int, steps[-1]) if steps else (0, None)
+    if total is not None and done == total:
+        extent = f"every planned job finished ({done} of {total} steps): the results are complete"
+    else:
+        extent = f"{done} of {total or '?'} steps were done, the rest not started; `snakemake` again makes them"
+    return (f"rtgel: no job failed. Snakemake was asked to stop (SIGTERM or Ctrl-C) and waited for its running "
+            f"jobs; {extent}. Its 'did not complete successfully' means the run was stopped, not that a job failed.")

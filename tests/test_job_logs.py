@@ -1,16 +1,22 @@
 """Every job's log holds what went wrong, or what it wrote (docs/design.md#job-logs).
 
-Before: 19 of the 34 logs of a good run were empty, and a job's traceback reached the terminal only.
+Before: 19 of the 34 logs of a good run were empty, and a job's traceback reached the terminal only;
+a run stopped by SIGTERM said a job had not completed when every job had.
 The scripts run here as Snakemake's `script:` directive runs them: in a Python process of their own,
 with a `snakemake` object (here a stand-in with the same attributes).
 """
 
 import re
+import signal
 import subprocess
 import sys
 import textwrap
+import time
 
-from conftest import ROOT
+import pytest
+import yaml
+
+from conftest import ROOT, run_snakemake
 
 RUN_SCRIPT = textwrap.dedent("""\
     import runpy, sys, types
@@ -68,3 +74,48 @@ def test_every_rule_with_a_script_has_a_log_and_its_script_sets_it_up():
     assert [n for n, (has_log, _) in rules.items() if not has_log] == []
     missing = [n for n, (_, script) in rules.items() if "\njob_log(snakemake)\n" not in script.read_text()]
     assert missing == []
+
+
+# ------------------------------------------------------------------ a run stopped by a signal
+
+STOPPED = """Will exit after finishing currently running jobs (scheduler).
+Finished jobid: 0 (Rule: instability)
+1 of 2 steps (50%) done
+Will exit after finishing currently running jobs (scheduler).
+Finished jobid: 1 (Rule: shapes)
+{done} of 2 steps ({pct}%) done
+Will exit after finishing currently running jobs (scheduler).
+Shutting down, this might take some time.
+"""
+
+
+def test_the_stop_note_tells_a_stopped_run_from_a_failed_one():
+    """Snakemake's own log decides: a graceful stop without any "Error in rule" is no failure."""
+    from rtgel.runs import stop_note
+
+    assert "every planned job finished (2 of 2 steps)" in stop_note(STOPPED.format(done=2, pct=100))
+    assert "1 of 2 steps were done" in stop_note(STOPPED.replace("{done} of 2 steps ({pct}%) done\n", ""))
+    assert stop_note(STOPPED.format(done=2, pct=100) + "Error in rule shapes:\n") is None
+    assert stop_note("Finished jobid: 0 (Rule: shapes)\n1 of 1 steps (100%) done\n") is None
+
+
+@pytest.mark.slow
+def test_sigterm_after_every_job_finished_says_no_job_failed(tmp_path, tiny):
+    """Before: Snakemake answered SIGTERM with "At least one job did not complete successfully" although
+    every job it had started finished and wrote its outputs. That message stays (it is Snakemake's); the
+    Snakefile's onerror adds that no job failed, and the outputs are whole: the next dry run has nothing to do."""
+    targets = ["results/shapes/shapes.nc", "results/shapes/instability.nc"]
+    cfg_path = tmp_path / "config.yaml"
+    cfg_path.write_text(yaml.safe_dump(tiny, sort_keys=False))
+    cmd = [sys.executable, "-m", "snakemake", *targets, "-s", str(ROOT / "Snakefile"), "-d", str(tmp_path),
+           "--configfile", str(cfg_path), "--cores", "2"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 300
+    while not (tmp_path / "results/logs/instability.log").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    out, _ = proc.communicate(timeout=300)
+    assert proc.returncode != 0 and "rtgel: no job failed" in out, out[-3000:]
+    assert all((tmp_path / t).exists() for t in targets)
+    again = run_snakemake(tmp_path, tiny, *targets, "-n")
+    assert "Nothing to be done" in again.stdout + again.stderr
