@@ -8,7 +8,7 @@ functions with the resolved config; everything here is plain Python, tested with
 
 from __future__ import annotations
 
-from .config_limits import MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
+from .config_limits import MAX_HEIGHTS, MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
 from .config_values import check_values
 
 # The Snakefile imports this module at start-up, which must stay quick (docs/design.md#start-up): the
@@ -232,6 +232,9 @@ def _check_measurements(cfg):
         if initial_set(cfg, m["name"]) not in known:
             raise ValueError(f"{where}: initial {initial_set(cfg, m['name'])!r} is not a drop set ({sorted(known)})")
         h = read_heights(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, min_count=MIN_FIT_HEIGHTS, **height_spec(cfg, m["name"]))
+        if h.size > MAX_HEIGHTS:
+            raise ValueError(f"{where}: {m['path']} holds {h.size} heights, more than the limit {MAX_HEIGHTS} "
+                             "(each fit evaluates every height per likelihood call)")
         if m["kind"] == "drops" and cfg["fit"]["cut_at_stability_limit"]:
             _check_below_cut(m["path"], h)
 

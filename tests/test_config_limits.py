@@ -218,7 +218,20 @@ def test_a_fifo_as_a_figures_measured_file_is_refused_by_key(tmp_path):
     assert "figures.lambda_alpha.measured" in msg and "FIFO" in msg, msg
 
 
-def test_a_measurement_file_too_large_is_refused_unread(tmp_path, monkeypatch):
+def test_a_measurement_file_of_too_many_heights_is_refused_by_name(tmp_path, monkeypatch):
+    """The limit on the number of heights holds for declared files as for synthetic sets (lowered to 3 here)."""
+    import rtgel.config
+
+    monkeypatch.setattr(rtgel.config, "MAX_HEIGHTS", 3)
+    path = tmp_path / "h.csv"
+    path.write_text("h_over_lc\n1.0\n1.2\n1.4\n1.6\n")
+    cfg = tiny_config()
+    cfg["measurements"] = [_hairs(path)]
+    msg = refusal(cfg)
+    assert "measurements[mine]" in msg and "4 heights, more than the limit 3" in msg, msg
+
+
+def test_a_measurement_file_too_large_is_refused_unread(tmp_path):
     """The size is read from stat, before any byte (a 256 MiB limit; here lowered to 10 bytes)."""
     from rtgel import measurements
 
