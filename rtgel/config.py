@@ -8,6 +8,9 @@ functions with the resolved config; everything here is plain Python, tested with
 
 from __future__ import annotations
 
+import json
+import os
+
 from .config_limits import MAX_HEIGHTS, MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
 from .config_values import check_values
 
@@ -159,12 +162,12 @@ def fit_experiment(cfg, dataset) -> dict | None:
 # cross-checks
 
 
-def check_config(cfg) -> None:
+def check_config(cfg, colour_memo=None) -> None:
     """What the JSON schema cannot express; stops before any job runs, naming the key (and, for a bad
     measurement file, the file and row): every number finite, integers ints, ordered pairs ordered
     (rtgel.config_values), then every cross-reference resolved and no two inputs sharing a job key.
 
-    Reads every declared measurement file once.
+    Reads every declared measurement file once. `colour_memo`: see check_colours.
     """
     check_values(cfg)
     check_job_sizes(cfg)
@@ -176,7 +179,7 @@ def check_config(cfg) -> None:
     _check_fem(cfg)
     _check_fem3d(cfg)
     _check_figures(cfg)
-    _check_plotting(cfg["plotting"])
+    check_colours(cfg["plotting"], colour_memo)
 
 
 def _check_experiments(cfg):
@@ -364,18 +367,57 @@ COLORMAP_KEYS = ("colormap", "energy_colormap")
 COLOR_KEYS = ("fill_color",)
 
 
-def _check_plotting(plotting):
-    """Every colormap and colour a figure is given is one matplotlib knows (checked here, not as a
-    traceback in the figure job). matplotlib.colors and its colormap registry only: pyplot stays out."""
-    from matplotlib import colormaps
-    from matplotlib.colors import is_color_like
-
+def _colour_settings(plotting):
+    """(dotted key, 'colormap' or 'colour', value) of every colour setting of the plotting section."""
     sections = {"": plotting, **{f"{k}.": v for k, v in plotting.items() if isinstance(v, dict)}}
     for prefix, settings in sections.items():
         for key, value in settings.items():
-            if key in COLORMAP_KEYS and value not in colormaps:
-                raise ValueError(f"config: plotting.{prefix}{key} = {value!r} is not a matplotlib colormap "
-                                 f"(e.g. viridis, magma, cividis; matplotlib.colormaps lists them)")
-            if key in COLOR_KEYS and not is_color_like(value):
-                raise ValueError(f"config: plotting.{prefix}{key} = {value!r} is not a matplotlib colour "
-                                 "(a name such as 'tab:blue', '#4477aa' or 'C0')")
+            if key in COLORMAP_KEYS + COLOR_KEYS:
+                yield f"plotting.{prefix}{key}", "colormap" if key in COLORMAP_KEYS else "colour", value
+
+
+def _matplotlib_id() -> str:
+    """Which matplotlib is installed (its package file and that file's time stamp), found without importing it."""
+    import importlib.util
+
+    origin = importlib.util.find_spec("matplotlib").origin
+    return f"{origin}@{os.stat(origin).st_mtime_ns}"
+
+
+def check_colours(plotting, memo=None) -> None:
+    """ValueError naming the first colour or colormap of the plotting section that matplotlib does not
+    know (here, not as a traceback in the figure job); matplotlib.colors and its colormap registry
+    only, never pyplot. `memo`: a JSON file remembering the names this matplotlib accepted, so that a
+    start-up whose names are all remembered does not import matplotlib (0.1-0.3 s of every no-op run,
+    docs/design.md#start-up)."""
+    settings = list(_colour_settings(plotting))
+    known, key = set(), _matplotlib_id()
+    if memo is not None and os.path.exists(memo):
+        with open(memo, encoding="utf-8") as f:
+            known = {tuple(x) for x in json.load(f).get(key, [])}
+    if all((kind, value) in known for _, kind, value in settings):
+        return
+    from matplotlib import colormaps
+    from matplotlib.colors import is_color_like
+
+    for where, kind, value in settings:
+        if kind == "colormap" and value not in colormaps:
+            raise ValueError(f"config: {where} = {value!r} is not a matplotlib colormap "
+                             f"(e.g. viridis, magma, cividis; matplotlib.colormaps lists them)")
+        if kind == "colour" and not is_color_like(value):
+            raise ValueError(f"config: {where} = {value!r} is not a matplotlib colour (a name such as 'tab:blue', "
+                             "'#4477aa' or 'C0')")
+    if memo is not None:
+        _remember(memo, key, known | {(kind, value) for _, kind, value in settings})
+
+
+def _remember(memo, key, accepted):
+    """Write the memo of check_colours (atomically; not at all where the folder cannot be written)."""
+    tmp = f"{memo}.{os.getpid()}.tmp"
+    try:
+        os.makedirs(os.path.dirname(memo) or ".", exist_ok=True)
+        with open(tmp, "w", encoding="utf-8") as f:
+            json.dump({key: sorted(accepted)}, f)
+        os.replace(tmp, memo)
+    except OSError:
+        pass  # a read-only folder: the next start-up checks with matplotlib again

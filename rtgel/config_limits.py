@@ -22,9 +22,9 @@ DEFAULT_CELL_RADIUS = math.pi * math.sqrt(2.0)
 TRIANGLES_PER_AREA = 2.5
 #: The drop's (r, z) cross-section is at most this times h0 (l_c^2): 1.9 h0 at h0 = 0.25, 1.6 at 2.1.
 DROP_AREA_PER_H0 = 2.0
-#: Tetrahedra per volume / h^3 of the wedge's meshes, fitted to netgen's: 6069 (estimate 8500) at
-#: the defaults for h0 = 1, 23270 (23900) at h_drop_rel 0.07, h_min 0.02, h_max 0.1, h_film 0.15,
-#: 16216 (16400) for h0 = 2 there (docs/design.md#job-sizes).
+#: Tetrahedra per volume / h^3 of the wedge's meshes, fitted to netgen's: 6069 (estimate 8690) at
+#: the defaults for h0 = 1, 5062 (6000) for h0 = 2; 23270 (25270) and 16216 (20130) at h_drop_rel
+#: 0.07, h_min 0.02, h_max 0.1, h_film 0.15 (docs/design.md#job-sizes).
 TETRAHEDRA_PER_VOLUME = 4.2
 #: The 3D wedge is 30 degrees of the cell: its volume is 1/12 of the revolved (r, z) region's.
 WEDGE_FRACTION = 1.0 / 12.0

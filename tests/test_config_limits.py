@@ -13,6 +13,7 @@ import os
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
 import pytest
 import yaml
@@ -178,7 +179,8 @@ def test_the_workflow_refuses_an_alias_bomb_in_few_words(tmp_path):
     cmd = [sys.executable, "-m", "snakemake", "-n", "-s", str(run_snakemake.__globals__["SNAKEFILE"]), "-d", str(tmp_path),
            "--configfile", str(tmp_path / "config.yaml"), "--cores", "1"]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    assert proc.returncode != 0 and "values" in proc.stderr and len(proc.stdout + proc.stderr) < 20_000
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and "more than 100000 values" in out and len(out) < 20_000, out[-3000:]
 
 
 # ------------------------------------------------------------------ principle 3: no FIFO or device as a data file
@@ -315,3 +317,35 @@ def test_apply_schema_fills_the_defaults_as_snakemakes_validate():
     apply_schema(ours)
     validate(theirs, str(SCHEMA))
     assert ours == theirs and ours["fem"]["element"] == "taylor_hood" and ours["fem"]["continuation"] == {}
+
+
+def test_the_colour_memo_skips_matplotlib_only_for_names_it_accepted(tmp_path):
+    """The memo remembers what matplotlib accepted (and which matplotlib); a new name is checked again,
+    so a bad one is refused even with a memo, and a good memo never hides a bad name."""
+    from rtgel.config import check_colours
+
+    memo = tmp_path / ".snakemake" / "colours.json"
+    plotting = tiny_config()["plotting"]
+    check_colours(plotting, memo)
+    remembered = memo.read_text()
+    assert '"colormap", "viridis"' in remembered and '"colormap", "magma"' in remembered
+    plotting["colormap"] = "no_such_map"
+    with pytest.raises(ValueError, match="plotting.colormap = 'no_such_map' is not a matplotlib colormap"):
+        check_colours(plotting, memo)
+    assert memo.read_text() == remembered
+
+
+def test_a_remembered_start_up_does_not_import_matplotlib(tmp_path):
+    """What the memo is for: the second start-up's checks leave matplotlib unimported (docs/design.md#start-up)."""
+    code = textwrap.dedent("""\
+        import sys, yaml
+        sys.path.insert(0, sys.argv[2])
+        from conftest import tiny_config
+        from rtgel.config import check_config
+        check_config(tiny_config(), colour_memo=sys.argv[1])
+        print("matplotlib" in sys.modules)
+        """)
+    memo, tests = str(tmp_path / "memo.json"), str(Path(__file__).parent)
+    first, second = (subprocess.run([sys.executable, "-c", code, memo, tests], capture_output=True, text=True, check=True)
+                     for _ in range(2))
+    assert (first.stdout.strip(), second.stdout.strip()) == ("True", "False"), second.stderr[-2000:]

@@ -34,7 +34,7 @@ COMPARE = f"{RESULTS}/compare"
 REPORT = "../report"
 
 
-check_config(config)
+check_config(config, colour_memo=".snakemake/rtgel-colours.json")
 
 
 # Params that decide which jobs rerun (docs/design.md#freshness): a job's params hold what its result
