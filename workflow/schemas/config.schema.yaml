@@ -134,7 +134,7 @@ properties:
         minItems: 2
         maxItems: 2
         increasing: true
-        items: {$ref: "#/$defs/positive"}
+        items: {type: number, minimum: 1.0e-6, maximum: 1000, description: "a search bound of alpha~, in [1e-6, 1000] (Eq. 3 holds to alpha ~ 8)"}
       model: {enum: [robust, exact], description: "hair-fit model carrying the plain names (docs/physics.md#observed-heights)"}
       measurement_error:
         description: relative measurement error sigma_m (log-sd); null = estimated on [measurement_error_floor, 0.3]
