@@ -67,8 +67,11 @@ def tiny_run(workdir: Path):
     return args
 
 
-def parse_parts(config_path: Path):
-    """CPU seconds of what the Snakefile does before Snakemake builds the DAG, in this process."""
+def parse_parts(config_path: Path, colour_memo: Path):
+    """CPU seconds of what the Snakefile does before Snakemake builds the DAG, in this process (numpy
+    and pandas imported first: Snakemake imports them itself)."""
+    import numpy  # noqa: F401
+    import pandas  # noqa: F401
     import yaml
 
     parts = {}
@@ -82,7 +85,7 @@ def parse_parts(config_path: Path):
     cfg = yaml.safe_load(config_path.read_text())
     for name, step in [("config file re-read", lambda: rtgel.config_values.check_config_files([config_path])),
                        ("schema checks + defaults", lambda: rtgel.config_values.apply_schema(cfg)),
-                       ("cross-checks and job sizes", lambda: rtgel.config.check_config(cfg))]:
+                       ("cross-checks and job sizes", lambda: rtgel.config.check_config(cfg, colour_memo=colour_memo))]:
         t = time.process_time()
         step()
         parts[name] = time.process_time() - t
@@ -114,7 +117,7 @@ def main():
     print(f"  ratio to Snakemake's own: wall {wall / own_wall:.2f}, CPU {cpu / own_cpu:.2f}; target <= {TARGET_S} s wall "
           f"on an idle machine: {'met' if wall <= TARGET_S else 'not met here'}")
     print("parse-time parts of the Snakefile (CPU s, one process):")
-    for name, seconds in parse_parts(opts.workdir / "config.yaml").items():
+    for name, seconds in parse_parts(opts.workdir / "config.yaml", opts.workdir / ".snakemake/rtgel-colours.json").items():
         print(f"  {name}: {seconds:.3f}")
 
 
