@@ -8,12 +8,15 @@ functions with the resolved config; everything here is plain Python, tested with
 
 from __future__ import annotations
 
-import numpy as np
+import json
+import os
 
-from .calibration.drops import DEFAULT_REL_ERR, read_drops
+from .config_limits import MAX_HEIGHTS, MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
 from .config_values import check_values
-from .measurements import MIN_FIT_HEIGHTS, MeasurementError, read_heights
-from .params import Experiment, omega2_for_alpha_tilde
+
+# The Snakefile imports this module at start-up, which must stay quick (docs/design.md#start-up): the
+# modules that pull in scipy, pandas or xarray (calibration, stats, fem, measurements) are imported
+# in the functions that need them, i.e. only when measurement files are declared or a job runs.
 
 #: Prefix of the data sets the workflow generates (results/synthetic/synthetic_*.csv).
 SYNTHETIC_PREFIX = "synthetic_"
@@ -94,6 +97,8 @@ def stretched_drop_sets(cfg) -> list[str]:
 def stretched_drops_params(cfg, name) -> dict:
     """What rule fit_G_drops needs of a stretched-drop set: its experiment's process parameters and the
     relative error of heights without error columns."""
+    from .calibration.drops import DEFAULT_REL_ERR
+
     m = user_measurements(cfg, STRETCHED_KIND)[name]
     return {"experiment": experiment_params(cfg, m["experiment"]), "rel_err": float(m.get("rel_err", DEFAULT_REL_ERR))}
 
@@ -117,6 +122,8 @@ def initial_set(cfg, dataset) -> str:
 def pattern_omega2(exp, pattern) -> float:
     """Omega2 (rpm) that stretches a synthetic pattern: the speed at which its G gives its alpha~
     (alpha~ = rho g_eff l_c / G, Eq. 3; rtgel.params.omega2_for_alpha_tilde)."""
+    from .params import omega2_for_alpha_tilde
+
     return float(
         omega2_for_alpha_tilde(
             exp["gamma_N_per_m"],
@@ -155,21 +162,24 @@ def fit_experiment(cfg, dataset) -> dict | None:
 # cross-checks
 
 
-def check_config(cfg) -> None:
+def check_config(cfg, colour_memo=None) -> None:
     """What the JSON schema cannot express; stops before any job runs, naming the key (and, for a bad
     measurement file, the file and row): every number finite, integers ints, ordered pairs ordered
     (rtgel.config_values), then every cross-reference resolved and no two inputs sharing a job key.
 
-    Reads every declared measurement file once.
+    Reads every declared measurement file once. `colour_memo`: see check_colours.
     """
     check_values(cfg)
+    check_job_sizes(cfg)
     _check_experiments(cfg)
     _check_synthetic(cfg)
     _check_measurements(cfg)
     _check_fit(cfg)
     _check_job_keys(cfg)
     _check_fem(cfg)
+    _check_fem3d(cfg)
     _check_figures(cfg)
+    check_colours(cfg["plotting"], colour_memo)
 
 
 def _check_experiments(cfg):
@@ -204,6 +214,11 @@ def _check_measurements(cfg):
     if PAPER_INITIAL in names:
         raise ValueError(f"config: measurements: the name {PAPER_INITIAL!r} is reserved (an initial set of {PAPER_INITIAL!r} "
                          "means the paper's mu, sigma); rename the measurement")
+    if not cfg["measurements"]:
+        return
+    from .measurements import MIN_FIT_HEIGHTS, read_heights
+    from .params import Experiment
+
     known = set(drop_sets(cfg)) | {PAPER_INITIAL}
     for m in cfg["measurements"]:
         where = f"config: measurements[{m['name']}]"
@@ -220,12 +235,18 @@ def _check_measurements(cfg):
         if initial_set(cfg, m["name"]) not in known:
             raise ValueError(f"{where}: initial {initial_set(cfg, m['name'])!r} is not a drop set ({sorted(known)})")
         h = read_heights(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, min_count=MIN_FIT_HEIGHTS, **height_spec(cfg, m["name"]))
+        if h.size > MAX_HEIGHTS:
+            raise ValueError(f"{where}: {m['path']} holds {h.size} heights, more than the limit {MAX_HEIGHTS} "
+                             "(each fit evaluates every height per likelihood call)")
         if m["kind"] == "drops" and cfg["fit"]["cut_at_stability_limit"]:
             _check_below_cut(m["path"], h)
 
 
 def _check_below_cut(path, h0):
     """A drop file's heights at most the stability limit (drops above it drip; fit.cut_at_stability_limit)."""
+    import numpy as np
+
+    from .measurements import MeasurementError
     from .stats import DEFAULT_CUT
 
     above = np.flatnonzero(h0 > DEFAULT_CUT)
@@ -236,6 +257,9 @@ def _check_below_cut(path, h0):
 
 def _check_stretched(cfg, m, where, exp):
     """A stretched-drop file: fixed columns (no column, unit, initial), read once, and a speed for every row."""
+    from .calibration.drops import DEFAULT_REL_ERR, read_drops
+    from .params import Experiment
+
     extra = sorted({"column", "unit", "initial"} & set(m))
     if extra:
         raise ValueError(f"{where}: {extra} do not apply to kind {STRETCHED_KIND} (its columns are fixed: data/README.md)")
@@ -268,16 +292,14 @@ def _check_job_keys(cfg):
 
 def _check_fem(cfg):
     """The FEM's alpha grid exists and holds every alpha it is to save (rtgel.fem.curves drops any other);
-    the element-size floor is below its cap (else the cap alone sets the size)."""
-    from .fem.curves import alpha_grid
-
+    the element-size floor is below its cap (else the cap alone sets the size). The grid's size is
+    checked in rtgel.config_limits."""
     fem = cfg["fem"]
-    try:
-        alphas = alpha_grid(fem["alpha_max"], fem["alpha_step"])
-    except ValueError as exc:
-        raise ValueError(f"config: fem.alpha_max, fem.alpha_step: {exc}") from None
+    n = load_points(fem["alpha_max"], fem["alpha_step"], "fem", MAX_LOAD_POINTS)
     for k, a in enumerate(fem["save_alpha"]):
-        if not abs(alphas - a).min() <= 1e-12:
+        # the grid's alphas are round(i * step, 12) (rtgel.fem.curves.alpha_grid)
+        i = min(max(round(a / fem["alpha_step"]), 0), n - 1)
+        if not abs(round(i * fem["alpha_step"], 12) - a) <= 1e-12:
             raise ValueError(f"config: fem.save_alpha[{k}] = {a} is not one of the requested alphas "
                              f"0, {fem['alpha_step']:g}, ..., {fem['alpha_max']:g} (fem.alpha_step, fem.alpha_max)")
     mesh = fem["mesh"]
@@ -293,6 +315,17 @@ def _experiment_of(cfg, key, name, need_omega2=False):
     if need_omega2 and exp.get("omega2_rpm") is None:
         raise ValueError(f"config: {key} = {name!r}: that experiment has no omega2_rpm, the speed that stretches the drops")
     return exp
+
+
+def _check_data_file(key, path):
+    """A data file a config key names is a regular file (not missing, a FIFO or a device), named by key."""
+    from .measurements import MAX_FILE_BYTES, MeasurementError, require_regular_file
+
+    if path is not None:
+        try:
+            require_regular_file(path, "data file", MAX_FILE_BYTES)
+        except MeasurementError as exc:
+            raise ValueError(f"config: {key}: {exc}") from None
 
 
 def _check_figures(cfg):
@@ -312,7 +345,79 @@ def _check_figures(cfg):
     if slow:
         raise ValueError(f"config: figures.stretching.omega_steps_rpm {slow} must exceed the experiment's omega1_rpm ({w1}): "
                          "each step is a speed-up")
+    for name in ("lambda_alpha", "stretching"):
+        _check_data_file(f"figures.{name}.measured", figs[name]["measured"])
     shown = cfg["plotting"].get("stretching", {}).get("shown_h0_over_lc")
     if shown is not None and not any(abs(shown - h) <= 1e-9 * h for h in st["h0_over_lc"]):
         raise ValueError(f"config: plotting.stretching.shown_h0_over_lc = {shown} is not one of "
                          f"figures.stretching.h0_over_lc {st['h0_over_lc']}")
+
+
+def _check_fem3d(cfg):
+    """The 3D check as the FEM stage: its alpha grid a multiple of its step (rtgel.config_limits) and its
+    element-size floor below the cap."""
+    mesh = {**WEDGE_SPEC_DEFAULTS, **cfg["fem3d"]["mesh"]}
+    h_min, h_max = mesh["h_min"], mesh["h_max"]
+    if h_min > h_max:
+        raise ValueError(f"config: fem3d.mesh.h_min ({h_min}) must not exceed fem3d.mesh.h_max ({h_max})")
+
+
+#: The plotting keys naming a matplotlib colormap, and those naming a colour.
+COLORMAP_KEYS = ("colormap", "energy_colormap")
+COLOR_KEYS = ("fill_color",)
+
+
+def _colour_settings(plotting):
+    """(dotted key, 'colormap' or 'colour', value) of every colour setting of the plotting section."""
+    sections = {"": plotting, **{f"{k}.": v for k, v in plotting.items() if isinstance(v, dict)}}
+    for prefix, settings in sections.items():
+        for key, value in settings.items():
+            if key in COLORMAP_KEYS + COLOR_KEYS:
+                yield f"plotting.{prefix}{key}", "colormap" if key in COLORMAP_KEYS else "colour", value
+
+
+def _matplotlib_id() -> str:
+    """Which matplotlib is installed (its package file and that file's time stamp), found without importing it."""
+    import importlib.util
+
+    origin = importlib.util.find_spec("matplotlib").origin
+    return f"{origin}@{os.stat(origin).st_mtime_ns}"
+
+
+def check_colours(plotting, memo=None) -> None:
+    """ValueError naming the first colour or colormap of the plotting section that matplotlib does not
+    know (here, not as a traceback in the figure job); matplotlib.colors and its colormap registry
+    only, never pyplot. `memo`: a JSON file remembering the names this matplotlib accepted, so that a
+    start-up whose names are all remembered does not import matplotlib (0.1-0.3 s of every no-op run,
+    docs/design.md#start-up)."""
+    settings = list(_colour_settings(plotting))
+    known, key = set(), _matplotlib_id()
+    if memo is not None and os.path.exists(memo):
+        with open(memo, encoding="utf-8") as f:
+            known = {tuple(x) for x in json.load(f).get(key, [])}
+    if all((kind, value) in known for _, kind, value in settings):
+        return
+    from matplotlib import colormaps
+    from matplotlib.colors import is_color_like
+
+    for where, kind, value in settings:
+        if kind == "colormap" and value not in colormaps:
+            raise ValueError(f"config: {where} = {value!r} is not a matplotlib colormap "
+                             f"(e.g. viridis, magma, cividis; matplotlib.colormaps lists them)")
+        if kind == "colour" and not is_color_like(value):
+            raise ValueError(f"config: {where} = {value!r} is not a matplotlib colour (a name such as 'tab:blue', "
+                             "'#4477aa' or 'C0')")
+    if memo is not None:
+        _remember(memo, key, known | {(kind, value) for _, kind, value in settings})
+
+
+def _remember(memo, key, accepted):
+    """Write the memo of check_colours (atomically; not at all where the folder cannot be written)."""
+    tmp = f"{memo}.{os.getpid()}.tmp"
+    try:
+        os.makedirs(os.path.dirname(memo) or ".", exist_ok=True)
+        with open(tmp, "w", encoding="utf-8") as f:
+            json.dump({key: sorted(accepted)}, f)
+        os.replace(tmp, memo)
+    except OSError:
+        pass  # a read-only folder: the next start-up checks with matplotlib again

@@ -31,9 +31,11 @@ from importlib import metadata
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from . import __version__
+
+# xarray (with pandas) is imported where a dataset is read: the Snakefile imports this module at
+# start-up for its file names and atomic writes only, which must stay quick (docs/design.md#start-up).
 
 #: Packages whose versions go into every dataset's attributes.
 PROVENANCE_PACKAGES = ("numpy", "scipy", "xarray", "netCDF4", "ngsolve", "pandas", "matplotlib", "snakemake")
@@ -299,5 +301,7 @@ def read_dataset(path) -> xr.Dataset:
     Integer arrays come back as stored, their fill value included (stored_integers), and a variable's
     `coordinates` attribute stays an attribute (the variables it names stay data variables).
     """
+    import xarray as xr
+
     with xr.open_dataset(path, engine="netcdf4", decode_coords=False) as ds:
         return stored_integers(ds.load())

@@ -7,8 +7,8 @@ unit declared (``unit: mm``). Lines starting with ``#`` are comments (the synthe
 provenance there). Heights in a length unit are divided by l_c of the experiment.
 
 Every problem stops with a ``MeasurementError`` naming the file and, where there is one, the row
-(data rows are counted from 1, the file line is given too): a directory or a binary or non-UTF-8
-file, an empty file, a missing, repeated or (without a declared column) ambiguous height column, a
+(data rows are counted from 1, the file line is given too): a directory, FIFO or device, a file over
+MAX_FILE_BYTES, a binary or non-UTF-8 file, an empty file, a missing, repeated or (without a declared column) ambiguous height column, a
 row with more cells than the header (a decimal comma: ``0,718``), an unknown unit, a non-numeric,
 non-finite, negative, zero or vanishing height (below MIN_HEIGHT_OVER_LC), one beyond any hair (above
 MAX_HEIGHT_OVER_LC), too few heights to fit; a FIFO or device given as the file (``require_regular_file``).
@@ -17,6 +17,7 @@ MAX_HEIGHT_OVER_LC), too few heights to fit; a FIFO or device given as the file 
 from __future__ import annotations
 
 import csv
+import os
 import stat
 from pathlib import Path
 
@@ -69,28 +70,39 @@ def _unit_from_column(column):
     return None
 
 
-def require_regular_file(path, what="file") -> Path:
-    """`path` as a Path if it names a regular file (a symbolic link to one counts); a MeasurementError naming
-    it otherwise: missing, a directory, or a FIFO, socket or device, whose reading would wait forever (a named
-    pipe with no writer) or never end (/dev/zero). `what` says what the file was to be ("CSV file", "archive")."""
+#: Largest measurement file read (bytes): 256 MiB, some ten million heights.
+MAX_FILE_BYTES = 256 * 2**20
+
+#: What a path that is no regular file is, by its stat mode (stat.S_ISDIR ...).
+_NOT_REGULAR = {stat.S_ISDIR: "a directory", stat.S_ISFIFO: "a FIFO (named pipe)", stat.S_ISCHR: "a character device",
+                stat.S_ISBLK: "a block device", stat.S_ISSOCK: "a socket"}
+
+
+def require_regular_file(path, what="file", max_bytes=None) -> Path:
+    """`path` as a Path if it names a regular file (links followed) of at most `max_bytes` bytes (None: any
+    size); a MeasurementError naming it otherwise: missing, a directory, a FIFO, socket or device, or too
+    large. Checked by stat, without opening: a FIFO would make a reader wait forever for a writer, and a
+    device (/dev/zero) read without end. `what` says what the file was to be ("CSV file", "archive")."""
     path = Path(path)
     try:
-        mode = path.stat().st_mode
+        st = os.stat(path)
     except FileNotFoundError:
         raise MeasurementError(path, f"{what} not found") from None
     except OSError as exc:
         raise MeasurementError(path, f"cannot read the {what}: {exc.strerror or exc}") from None
-    if stat.S_ISREG(mode):
-        return path
-    kind = ("a directory" if stat.S_ISDIR(mode) else "a FIFO (named pipe)" if stat.S_ISFIFO(mode) else
-            "a socket" if stat.S_ISSOCK(mode) else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "no regular file")
-    raise MeasurementError(path, f"is {kind}; the {what} must be a regular file")
+    for test, kind in _NOT_REGULAR.items():
+        if test(st.st_mode):
+            raise MeasurementError(path, f"is {kind}, not a regular file: the {what} must be one")
+    if max_bytes is not None and st.st_size > max_bytes:
+        raise MeasurementError(path, f"is {st.st_size} bytes, more than the {max_bytes} a {what} may have")
+    return path
 
 
 def read_text(path) -> str:
     """The text of a measurement file (UTF-8, with or without a byte-order mark); a MeasurementError naming
-    the file if it is missing, a directory, a FIFO or device, binary or in another encoding."""
-    path = require_regular_file(path, "CSV file")
+    the file if it is missing, not a regular file of at most MAX_FILE_BYTES (require_regular_file), binary
+    or in another encoding."""
+    path = require_regular_file(path, "CSV file", MAX_FILE_BYTES)
     data = path.read_bytes()
     if b"\x00" in data:
         raise MeasurementError(path, "binary file (it contains NUL bytes), not a CSV text file")

@@ -2,6 +2,9 @@
 
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.eq3_bias import BiasStudy, eq3_bias, study_options
+from rtgel.joblog import job_log
+
+job_log(snakemake)
 
 p = snakemake.params
 options = study_options(p.synthetic, p.fit, read_dataset(snakemake.input.shapes), read_dataset(snakemake.input.beta))

@@ -148,7 +148,7 @@ def test_fifo_given_as_the_tolerance_config_is_refused(tmp_path, capsys):
     os.mkfifo(fifo)
     a = build(tmp_path)
     assert main(["compare", str(a), str(a), "--config", str(fifo)]) == 2
-    assert "is a FIFO (named pipe); the config file must be a regular file" in capsys.readouterr().err
+    assert "is a FIFO (named pipe), not a regular file: the config file must be one" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("what", ["fifo", "device", "directory"])
@@ -157,7 +157,7 @@ def test_require_regular_file_refuses_what_cannot_be_read_to_its_end(tmp_path, w
     path = {"fifo": tmp_path / "p", "device": "/dev/zero", "directory": tmp_path}[what]
     if what == "fifo":
         os.mkfifo(path)
-    with pytest.raises(MeasurementError, match={"fifo": "FIFO", "device": "a device", "directory": "a directory"}[what]):
+    with pytest.raises(MeasurementError, match={"fifo": "FIFO", "device": "a character device", "directory": "a directory"}[what]):
         require_regular_file(path)
     with pytest.raises(MeasurementError):
         read_heights(path)  # a measurement file through the same check

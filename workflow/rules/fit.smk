@@ -41,6 +41,7 @@ rule fit_initial:
         spec=spec_param,
         experiment=experiment_param,
         cut=config["fit"]["cut_at_stability_limit"],
+        data=heights_checksum,
     script:
         "../../scripts/fit_initial.py"
 
@@ -82,6 +83,7 @@ rule fit_G:
         experiment=experiment_param,
         fit=config["fit"],
         truth=truth_param,
+        data=heights_checksum,
     script:
         "../../scripts/fit_G.py"
 
@@ -100,6 +102,7 @@ rule fit_G_drops:
     params:
         drops=stretched_drops_param,
         level=config["fit"]["ci_level"],
+        data=stretched_drops_checksum,
     script:
         "../../scripts/fit_G_drops.py"
 
