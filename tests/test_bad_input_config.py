@@ -268,10 +268,10 @@ def test_dry_run_stops_at_start_up_naming_the_key(tmp_path, edit, words):
 
 @pytest.mark.parametrize("path, value, words", [
     (("synthetic", "hair_model"), "fe", ["'fe' is not one of ['eq3', 'fem']"]),
-    (("eq3_bias", "seeds"), 0, ["0 is less than the minimum of 1"]),
+    (("eq3_bias", "seeds"), 0, ["= 0 is refused (minimum 1)"]),
     (("eq3_bias", "n"), [380, 380], ["non-unique"]),
-    (("eq3_bias", "n_alpha_tilde"), 1, ["1 is less than the minimum of 2"]),
-    (("eq3_bias", "alpha_tilde_min"), 0.0, ["less than or equal to the minimum of 0"]),
+    (("eq3_bias", "n_alpha_tilde"), 1, ["= 1 is refused (minimum 2)"]),
+    (("eq3_bias", "alpha_tilde_min"), 0.0, ["= 0.0 is refused (exclusiveMinimum 0)"]),
 ])
 def test_bad_eq3_bias_and_hair_model_settings_are_refused_naming_the_key(path, value, words):
     """The Eq. 3 study's grid and draws, and the synthetic hair model, stop at start-up, not in the job."""
