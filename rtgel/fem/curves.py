@@ -332,6 +332,9 @@ def collect_curves(curves, shapes=None):
         if not (np.array_equal(c.alpha.values, curves[0].alpha.values) and np.array_equal(c.alpha_saved.values, curves[0].alpha_saved.values)):
             raise ValueError("all curves must share the alpha grid and the saved alphas")
     sizes = {d: max(c.sizes.get(d, 0) for c in curves) for d in ("vertex", "triangle", "surface_point", "refinement")}
+    # at least one (padded) refinement entry: netCDF makes an empty dimension unlimited, which the classic
+    # model (and nccopy -k classic) takes only as a variable's first dimension
+    sizes["refinement"] = max(sizes["refinement"], 1)
     data = {}
     for name in curves[0].data_vars:
         v0 = curves[0][name]

@@ -58,6 +58,8 @@ def _stack(runs, h0s):
     out = out.assign_coords(h0_over_lc=("h0_over_lc", np.asarray(h0s, float), {"units": "1", "long_name": "seed-drop height h0/l_c"}))
     out["triangles"] = out["triangles"].fillna(-1).astype(np.int32)
     out["message"] = out["message"].astype(str)
+    if out.sizes.get("refinement") == 0:  # these runs refine no mesh; an empty dimension would be unlimited (netCDF)
+        out = out.drop_dims("refinement")
     return declare_padding(out)
 
 
