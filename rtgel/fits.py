@@ -553,7 +553,8 @@ def pattern_tables(name, pf: PatternFit, beta_note, truth=None, compare=()):
     for fitted, suffix in [(pf, "")] + [(other, f"_{other.model}") for other in compare]:
         # a fit whose answer a search bound set is written as NaN, with the reason in words beside it
         fits, reasons = withhold(fitted)
-        d, r = _model_tables(name, fits, beta_note, grid, suffix, reasons)
+        # the reasons of the fits withheld here; one that found no estimate at all gets its own (no_result_reason)
+        d, r = _model_tables(name, fits, beta_note, grid, suffix, {k: v for k, v in reasons.items() if fitted.fitted(k)})
         data.update(d)
         rows += r
         for key, problem in reasons.items():
