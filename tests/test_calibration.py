@@ -80,7 +80,7 @@ def test_interpolation_matches_recorded_direct_fem_runs(fem):
     assert {float(r["h0_over_lc"]) for r in rows} >= {0.875, 1.625}
     assert all(int(r["status"]) == STATUS_CONVERGED for r in rows)
     h0, a, lam = (np.array([float(r[k]) for r in rows]) for k in ("h0_over_lc", "alpha", "stretch"))
-    assert a.max() == 8.0
+    assert a.max() == 8.0  # exact by construction: parsed from the file's decimal text "8", no arithmetic
     err = np.abs(fem.stretch(h0, a) / lam - 1)
     assert np.max(err) < 3e-3
     # the linear blend across drops of rtgel.stats.SurfaceTransform would not do: 0.54% at h0 = 0.875
@@ -371,7 +371,7 @@ def test_predict_melt_from_config(tmp_path):
     cfg = write(tmp_path / "config.yaml", "melts:\n  PDMS: {gamma_N_per_m: 0.021, rho_kg_per_m3: 1030.0}\n")
     code, out, err = cli("predict", "--G", 224, "--omega2", 1000, "--melt", "PDMS", "--config", cfg, "--fem", tmp_path / "none.nc", "--model", "eq3", "--json")
     assert code == 0, err
-    assert json.loads(out)["rho_kg_per_m3"] == 1030.0
+    assert json.loads(out)["rho_kg_per_m3"] == 1030.0  # exact by construction: the config's number echoed, no arithmetic
     code, out, err = cli("predict", "--G", 224, "--omega2", 1000, "--melt", "glass", "--config", cfg, "--model", "eq3")
     assert code == 2 and "unknown melt 'glass'" in err
 

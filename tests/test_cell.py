@@ -18,7 +18,7 @@ def drop():
 
 def test_cell_constants():
     """The paper's cell: film 0.05 l_c, radius pi sqrt(2) l_c (half the wavelength 2 pi sqrt(2) l_c)."""
-    assert FILM_HEIGHT == 0.05
+    assert FILM_HEIGHT == 0.05  # exact by construction: the constant is the literal 0.05 (paper: 0.05 l_c)
     assert CELL_RADIUS == pytest.approx(np.pi * np.sqrt(2), rel=1e-15)
 
 

@@ -47,7 +47,8 @@ def test_grid_runs_from_its_start_to_just_inside_the_surface_end():
     """The surface of Eq. 3 curves to alpha = 8 covers every drop below the cut up to alpha~ = 8/cut."""
     surface = stats.SurfaceTransform(*stats.fem_stretch_table(eq3_surface()))
     grid = alpha_tilde_grid(surface, CUT, BiasStudy(n_alpha_tilde=4))
-    assert grid[0] == 1.0 and grid.size == 4
+    # a grid point through numpy.linspace arithmetic: a tolerance far below the grid spacing, far above rounding
+    assert grid[0] == pytest.approx(1.0, abs=1e-12) and grid.size == 4
     assert grid[-1] == pytest.approx(0.98 * 8.0 / CUT, rel=1e-3)  # the grid of max_alpha_tilde's 400 drops
     with pytest.raises(ValueError, match="eq3_bias.alpha_tilde_min"):
         alpha_tilde_grid(surface, CUT, BiasStudy(alpha_tilde_min=4.0))

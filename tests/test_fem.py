@@ -71,7 +71,8 @@ def test_every_point_records_diagnostics(drop_curves):
         assert all(curve.array("status") == STATUS_CONVERGED)
         assert np.all(curve.array("residual") < 1e-9)
         assert np.all(curve.array("newton_iterations")[1:] >= 1)
-        assert curve.max_alpha_reached == 8.0
+        # the last requested alpha, built as step x index and rounded: a tolerance far below the step of 0.5
+        assert curve.max_alpha_reached == pytest.approx(8.0, abs=1e-9)
 
 
 def test_lands_exactly_on_requested_alphas():

@@ -54,7 +54,8 @@ def test_transfer_is_exact_for_fields_both_meshes_hold(element):
         # round-off of an L2 projection per element on O(1) fields over an O(1) domain
         assert _l2(problem.u - u_exact, mesh) < 1e-11
         assert _l2(problem.p - p_exact, mesh) < 1e-11
-        assert problem.load.Get() == 0.7
+        # the load parameter survives the transfer: it is set from 0.7 and read back, no arithmetic in between
+        assert problem.load.Get() == pytest.approx(0.7, abs=1e-15)
     assert cell.mesh.ne > snapshot.mesh.ne  # the mesh did refine
 
 

@@ -161,7 +161,7 @@ def test_g_interval_is_one_sided_when_the_estimate_is_the_support_edge():
     exp = {"gamma_N_per_m": 0.021, "rho_kg_per_m3": 1070.0, "R_m": 0.0636, "omega1_rpm": 400.0, "omega2_rpm": 700.0}
     ds, rows = hair_fits("p", y, 0.29, "configured value", 0.05, 0.36, stats.DEFAULT_CUT, exp, drops=sets["synthetic_initial"][0], model="exact")
     g_row = next(r for r in rows if r["quantity"] == "G")
-    assert "one-sided" in g_row["note"] and float(ds["alpha_tilde_eq3_at_edge"]) == 1.0
+    assert "one-sided" in g_row["note"] and int(ds["alpha_tilde_eq3_at_edge"]) == 1  # a 0/1 flag
     # a pattern whose estimate is interior: two-sided, G strictly inside
     for seed in range(40):
         y2 = stats.HairDistribution(6.36).rvs(380, random_state=seed)
@@ -186,7 +186,9 @@ def test_hair_fits_records_the_method_and_keeps_the_variables():
     df, rf = hair_fits("p", y, 0.29, "v", 0.05, 0.36, stats.DEFAULT_CUT, exp, model="exact")
     assert old <= set(dj.data_vars) and old <= set(df.data_vars)
     assert dj.attrs["fit_method"] == "joint" and df.attrs["fit_method"] == "fixed" and dj.attrs["n_drops"] == x.size
-    assert float(df["mu_eq3"]) == 0.05 and float(dj["mu_eq3"]) != 0.05 and "mu_eq3_se" in dj
+    # mu held fixed is the given 0.05, copied without arithmetic (tolerance only against a stored-type change); the joint
+    # fit moves it by far more than that
+    assert float(df["mu_eq3"]) == pytest.approx(0.05, abs=1e-12) and abs(float(dj["mu_eq3"]) - 0.05) > 1e-6 and "mu_eq3_se" in dj
     assert {"mu_joint", "sigma_joint"} <= {r["quantity"] for r in rj}
     assert set(rf[0]) == {"dataset", "fit", "quantity", "value", "low", "high", "unit", "note", "model"}
 
