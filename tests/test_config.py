@@ -208,4 +208,4 @@ def test_solver_settings_of_the_shipped_config_are_the_previous_values():
         "max_tip_step": 0.1, "max_lambda": 30.0, "max_steps": 2000, "control": "tip", "max_descent": 1.0,
     }
     _, newton, _ = settings_from_config({**_config()["fem"], "newton": {"max_iterations": 8}})
-    assert newton.max_iterations == 8 and newton.atol == 1e-9
+    assert newton.max_iterations == 8 and newton.atol == 1e-9  # exact by construction: config values copied

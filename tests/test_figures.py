@@ -110,7 +110,7 @@ def test_fig4f_starts_from_the_initial_distribution(rendered):
     fig = pd.read_csv(tmp / "results/figures/evolution.csv")
     assert fig.alpha_tilde.nunique() == cfg["plotting"]["evolution"]["n_curves"]
     ini = read_dataset(tmp / "results/fits/initial_synthetic_initial.nc")
-    zero = fig[fig.alpha_tilde == 0.0]
+    zero = fig[fig.alpha_tilde == 0.0]  # exact by construction: the grid starts at 0, written and read as text "0"
     ref = sps.lognorm(s=float(ini.sigma), scale=np.exp(float(ini.mu)))
     cut = float(ini.attrs["cut_h0_over_lc"])
     assert np.allclose(zero.pdf_of_h_over_lc, np.where(zero.h_over_lc <= cut, ref.pdf(zero.h_over_lc) / ref.cdf(cut), 0.0), rtol=1e-6, atol=1e-9)

@@ -256,7 +256,7 @@ def test_a_pattern_no_alpha_tilde_can_produce_is_a_failed_fit():
     for f, method in ((ff, "fixed"), (fj, "joint")):
         assert np.isnan(f.alpha_tilde) and np.isnan(f.ci_low) and np.isnan(f.ci_high)
         assert f.loglik == -np.inf and f.aic == np.inf and f.method == method and f.alpha_tilde_min > 0.5
-    assert ff.mu == 0.05 and np.isnan(fj.mu) and fj.n_drops == 754
+    assert ff.mu == pytest.approx(0.05, abs=1e-12) and np.isnan(fj.mu) and fj.n_drops == 754  # the fixed mu, copied
     pf = fit_pattern(y, 0.29, 4e-4, 500.0, 1070.0, bounds=(1e-3, 0.5), model="exact")
     assert all(np.isnan(pf.shear_modulus("eq3"))) and np.all(np.isnan(pf.density("eq3", [1.0, 2.0])))
     assert one_sided_note(pf.fits["eq3"]) == ""

@@ -108,5 +108,5 @@ def test_family_dataset_has_metadata():
     for name in list(ds.data_vars) + list(ds.coords):
         assert "units" in ds[name].attrs and "long_name" in ds[name].attrs, name
     assert ds.attrs["stability_limit_h0_over_lc"] == pytest.approx(2.15, abs=0.01)
-    assert ds.r.sel(h0_over_lc=1.0, method="nearest")[0] == 0.0
+    assert ds.r.sel(h0_over_lc=1.0, method="nearest")[0] == 0.0  # exact by construction: the apex, the ODE's initial r = 0
     assert float(ds.z.isel(h0_over_lc=1, point=-1)) == pytest.approx(0.0, abs=1e-9)

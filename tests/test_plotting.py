@@ -132,7 +132,7 @@ def test_mean_stress_draws_the_dataset_and_the_cavitation_limit(fem):
         assert np.allclose(got, fem.sigma_m_max.sel(h0_over_lc=h).values, equal_nan=True)
     fig = mean_stress.plot(data, plotting_of("mean_stress"))
     horizontal = [line for line in lines_of(fig) if len(set(np.asarray(line.get_ydata(), float))) == 1]
-    assert any(np.asarray(line.get_ydata(), float)[0] == 2.5 for line in horizontal)
+    assert any(np.asarray(line.get_ydata(), float)[0] == 2.5 for line in horizontal)  # exact: the constant 5/2 drawn
     style.plt.close(fig)
 
 
@@ -162,7 +162,7 @@ def test_hairs_evolution_and_fem_vs_model_from_fits(fit_sets):
     data = evolution.figure_data(initial, beta_ds, "shapes", 0.29, plotting_of("evolution"))
     first = data.table[data.table["alpha_tilde"] == data.table["alpha_tilde"].min()]
     ln = stats.TruncatedLogNormal(float(initial["mu"]), float(initial["sigma"]), cut=stored_cut(initial))
-    assert float(first["alpha_tilde"].iloc[0]) == 0.0
+    assert float(first["alpha_tilde"].iloc[0]) == 0.0  # exact by construction: linspace starts at its start, 0
     assert np.allclose(first["pdf_of_h_over_lc"], ln.pdf(first["h_over_lc"]), rtol=1e-6, atol=1e-12)
     style.plt.close(evolution.plot(data, plotting_of("evolution")))
     data = fem_vs_model.figure_data(hair_ds, plotting_of("fem_vs_model"))

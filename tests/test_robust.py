@@ -262,7 +262,7 @@ def test_cli_defaults_to_the_robust_model_and_keeps_the_json_keys(tmp_path, caps
     out = json.loads(capsys.readouterr().out)
     f = robust.fit_alpha_tilde_robust(y, stats.Eq3Transform(0.29))
     assert {"alpha_tilde", "alpha_tilde_low", "alpha_tilde_high", "G_Pa", "G_low_Pa", "G_high_Pa", "interval_one_sided"} <= set(out)
-    assert out["model"] == "robust" and out["contamination"] == 0.01
+    assert out["model"] == "robust" and out["contamination"] == 0.01  # exact by construction: the default, echoed
     # the CSV holds the heights to 12 digits
     assert [out[k] for k in ("alpha_tilde", "alpha_tilde_low", "alpha_tilde_high")] == pytest.approx([f.alpha_tilde, f.ci_low, f.ci_high], rel=1e-6)
     assert out["measurement_error"] == pytest.approx(f.measurement_error, rel=1e-6)

@@ -28,7 +28,7 @@ def test_truncated_lognormal_matches_scipy():
     base = sps.lognorm(s=0.36, scale=np.exp(0.034))
     x = np.linspace(0.1, 2.1, 9)
     np.testing.assert_allclose(d.pdf(x), base.pdf(x) / base.cdf(2.15), rtol=1e-12)
-    assert d.pdf(2.2) == 0.0 and d.cdf(3.0) == 1.0
+    assert d.pdf(2.2) == 0.0 and d.cdf(3.0) == 1.0  # exact by construction: zero past the cut, the cdf clipped at 1
     np.testing.assert_allclose(d.cdf(d.ppf([0.1, 0.5, 0.9])), [0.1, 0.5, 0.9], rtol=1e-10)
 
 
@@ -44,7 +44,7 @@ def test_hair_density_integrates_to_one(alpha_tilde, cut):
     y = d.ppf(0.3)
     assert integrate.quad(d.pdf, 0, y, limit=200)[0] == pytest.approx(0.3, abs=1e-7)
     if cut is not None:
-        assert d.pdf(hi * 1.001) == 0.0 and d.pdf(hi * 0.999) > 0
+        assert d.pdf(hi * 1.001) == 0.0 and d.pdf(hi * 0.999) > 0  # exact by construction: zero outside the support
 
 
 def test_hair_density_is_the_transformed_sample():
@@ -152,7 +152,7 @@ def test_beta_from_an_eq3_curve_and_from_shapes():
     b, rms, n = stats.beta_from_curve(a, lam, (0, 6))
     assert b == pytest.approx(0.3, rel=1e-7) and rms < 1e-8 and n == 24
     assert stats.reference_h0(0.034, 0.36, "mode") == pytest.approx(np.exp(0.034 - 0.36**2))
-    assert stats.reference_h0(0.034, 0.36, "lc") == 1.0
+    assert stats.reference_h0(0.034, 0.36, "lc") == 1.0  # exact by construction: the drop h0 = l_c
 
 
 def _eq3_surface(beta_of_h0, h0=(0.25, 0.5, 1.0, 1.5, 2.0, 2.16), alpha=np.linspace(0, 25, 101)):
