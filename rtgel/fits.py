@@ -490,7 +490,7 @@ def no_result_reason(pf: PatternFit, key, withheld=None) -> str | None:
     if withheld and key in withheld:
         return withheld[key]
     if key == "fem" and pf.fitted("eq3"):
-        return _aic_comparison(pf)[1].replace("no comparison: ", "no FEM-surface fit: ", 1)
+        return f"no FEM-surface fit: {_beyond_the_surface(pf)}"
     return estimate_problem(pf, key) or f"no alpha~ within the bounds gives these heights ({_LABELS[key]})"
 
 
@@ -535,10 +535,15 @@ def _aic_comparison(pf: PatternFit):
         return fem.aic - eq3.aic, "negative favours the FEM transform"
     if np.isfinite(fem.aic):
         return np.nan, "no comparison: Eq. 3 gives no fit within the alpha~ bounds"
+    return np.nan, f"no comparison: {_beyond_the_surface(pf)}"
+
+
+def _beyond_the_surface(pf: PatternFit) -> str:
+    """Why the FEM surface gives no fit of a pattern Eq. 3 fits: how far its valid points reach."""
     surface = pf.transforms["fem"]
     reach = ", ".join(f"{h:g}: {a:g}" for h, a in zip(surface.h0, surface.alpha_max))
-    return np.nan, (f"no comparison: the pattern needs the FEM surface beyond its valid points (it covers alpha~ up to "
-                    f"{surface.max_alpha_tilde(pf.cut):.3g} for drops up to the cut; last valid alpha per h0/l_c {reach})")
+    return (f"the pattern needs the FEM surface beyond its valid points (it covers alpha~ up to "
+            f"{surface.max_alpha_tilde(pf.cut):.3g} for drops up to the cut; last valid alpha per h0/l_c {reach})")
 
 
 def pattern_tables(name, pf: PatternFit, beta_note, truth=None, compare=()):

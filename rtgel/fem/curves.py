@@ -101,6 +101,7 @@ def solve_drop(
         refiner = Refiner(adapt) if adapt is not None and adapt.enabled else None
         curve = continuation(problem, alphas, settings, save_alphas, on_save, refiner)
         ds = curve_dataset(curve, cell, problem, save_alphas, (sr, sz, surf), (vr, vz, tris, vert), spec, settings, newton)
+        # the reasons for NaN and the integer sentinels, once every variable is there
         ds = declare_missing(ds.assign(refinement_variables(refiner, problem, len(tris))))
     # No timings in the dataset: identical inputs must give identical files (the job log has them).
     ds.attrs["adaptive_refinement"] = _adapt_description(adapt)
@@ -145,7 +146,7 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
         "continuation_failed_steps": curve.failed_steps,
         "continuation_tip_steps": curve.tip_steps,
     }
-    return declare_missing(xr.Dataset(data, coords=coords, attrs=attrs))
+    return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
 #: Why a summary value of a curve is NaN, in words (rtgel.datasets.MISSING_REASON).
