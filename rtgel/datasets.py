@@ -247,7 +247,7 @@ def cf_encoding(ds: xr.Dataset) -> dict[str, dict]:
     info = np.iinfo(CF_INTEGER)
     for name, var in ds.variables.items():
         enc = {}
-        if np.issubdtype(var.dtype, np.integer) and var.dtype not in CF_INTEGERS:
+        if _stored_dtype(var) != var.dtype:
             if var.size and (var.values.min() < info.min or var.values.max() > info.max):
                 raise ValueError(f"{name}: integer values beyond int32, which CF-1.8 does not allow wider")
             enc["dtype"] = CF_INTEGER
