@@ -31,6 +31,7 @@ import numpy as np
 from . import __version__
 from .datasets import atomic_path, package_versions
 from .measurements import MeasurementError, require_regular_file
+from .runs import sha256_file
 
 #: Version tag of the archive layout, checked by `verify`.
 ARCHIVE_FORMAT = "rtgel-archive/1"
@@ -79,14 +80,6 @@ def is_dataset_path(path) -> bool:
     if parts[0] in EXCLUDED_DIRS:
         return False
     return parts[-1].endswith(DATASET_SUFFIXES)
-
-
-def sha256_file(path, chunk=1 << 20) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(chunk), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def git_info(repo=None) -> dict:

@@ -92,12 +92,17 @@ def file_checksums(paths) -> dict[str, str]:
     sums = {}
     for path in paths:
         require_regular_file(path, "data file", MAX_FILE_BYTES)
-        digest = hashlib.sha256()
-        with open(path, "rb") as f:
-            for block in iter(lambda: f.read(1 << 20), b""):
-                digest.update(block)
-        sums[str(path)] = digest.hexdigest()
+        sums[str(path)] = sha256_file(path)
     return sums
+
+
+def sha256_file(path, chunk=1 << 20) -> str:
+    """The SHA-256 of a file's content, read in chunks (the data files' checksums, the archive's manifest)."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(chunk), b""):
+            h.update(block)
+    return h.hexdigest()
 
 
 #: The signature that opens an HDF5 file (the NetCDF-4 files of rtgel.datasets).
