@@ -158,16 +158,23 @@ fem:
   # Refinement inside the continuation (rtgel.fem.adapt, docs/physics.md#adaptive-refinement): between
   # steps, once some element's sampled det F leaves [1/j_threshold, j_threshold] (inside the validity band),
   # the elements outside [1/mark_threshold, mark_threshold] and their neighbours are bisected, the state is
-  # transferred exactly, and the refined mesh's equilibrium at the same alpha is found by following the
-  # path again from alpha = 0 (resolve: retrace; transfer: Newton from the transferred state, which finds
-  # spurious states on the axis).
+  # transferred exactly, and the refined mesh's equilibrium at the same alpha is found by Newton from the
+  # transferred state (resolve: transfer; with axis_penalty off it finds states folded on the axis, so
+  # retrace follows the path again from alpha = 0, at several times the cost).
   adapt:
     enabled: true
     j_threshold: 1.25
     mark_threshold: 1.1
-    resolve: retrace
+    resolve: transfer
     max_refinements: 12                # per curve
     max_dofs: 12000                    # no refinement from this many degrees of freedom on
+  # Consistent penalty (strength/2) integral of max(0, 1 - r/width) (det F - 1)^2 dr dz, not r-weighted
+  # (rtgel.fem.neohooke.AxisPenalty, docs/physics.md#axis-penalty): near the axis the r-weighted energy and
+  # constraint hardly see the elements, so without it a discrete state can fold there (det F < 0) at no cost.
+  # strength in G l_c, width in l_c; strength 0 (or no axis_penalty): off.
+  axis_penalty:
+    strength: 1.0
+    width: 0.2
   threads: 1                         # NGSolve threads per job (--cores 2 runs two drops at once)
 
 # The 3D check of the axisymmetric cell (rtgel.fem3d, docs/physics.md#the-hexagonal-cell-in-3d): the

@@ -25,7 +25,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-from rtgel.config import element_from_config, settings_from_config  # noqa: E402
+from rtgel.config import axis_penalty_from_config, element_from_config, settings_from_config  # noqa: E402
 from rtgel.fem.adapt import adapt_from_config  # noqa: E402
 from rtgel.fem.curves import alpha_grid, solve_drop  # noqa: E402
 from rtgel.pendant import pendant_drop  # noqa: E402
@@ -41,7 +41,8 @@ def run(h0, cfg, adapt):
     drop = pendant_drop(h0)
     t = time.process_time()
     ds = solve_drop(drop.r, drop.z, alpha_grid(cfg["alpha_max"], cfg["alpha_step"]), [], spec, newton, cont,
-                    cfg["film_height"], cfg.get("cell_radius"), 1, element, condense, adapt)
+                    cfg["film_height"], cfg.get("cell_radius"), 1, element, condense, adapt,
+                    axis_penalty_from_config(cfg))
     return ds, time.process_time() - t
 
 

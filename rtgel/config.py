@@ -54,6 +54,14 @@ def element_from_config(fem_cfg):
     return fem_cfg.get("element", "taylor_hood"), bool(fem_cfg.get("condense", True))
 
 
+def axis_penalty_from_config(fem_cfg):
+    """The consistent penalty on det F - 1 near the axis (rtgel.fem.neohooke.AxisPenalty) from
+    config.yaml's `fem.axis_penalty` (absent: off, the plain formulation)."""
+    from .fem.neohooke import AxisPenalty
+
+    return AxisPenalty(**(fem_cfg.get("axis_penalty") or {}))
+
+
 def shape_keys(shapes_cfg) -> list[str]:
     """Job keys of the shape family, known before the shapes exist: 'h<value>' per configured
     h0/l_c (as written with %g) and 'limit' for the stability-limit drop if it is included."""

@@ -20,7 +20,7 @@ from .continuation import (  # noqa: F401  (the datasets' status codes, importab
     ContinuationSettings,
     continuation,
 )
-from .neohooke import NeoHookeanCell
+from .neohooke import AxisPenalty, NeoHookeanCell
 from .validity import STOP_REASONS
 from .newton import NewtonSettings
 
@@ -65,6 +65,7 @@ def solve_drop(
     element: str = "taylor_hood",
     condense: bool = True,
     adapt: AdaptSettings | None = None,
+    axis_penalty: AxisPenalty | None = None,
 ):
     """lambda(alpha) of the drop with profile (r, z) (tip to foot, l_c) as an xarray Dataset.
 
@@ -73,7 +74,8 @@ def solve_drop(
     `film_height` and `radius` default to the paper's cell (FILM_HEIGHT, CELL_RADIUS);
     `threads` pins NGSolve's task manager to that many threads; `element` and `condense` choose the
     mixed element (rtgel.fem.neohooke.mixed_space); `adapt` the refinement inside the continuation
-    (rtgel.fem.adapt; None: the mesh stays as built). Fields and modes are reported at the first
+    (rtgel.fem.adapt; None: the mesh stays as built); `axis_penalty` the consistent penalty on
+    det F - 1 near the axis (rtgel.fem.neohooke.AxisPenalty; None: off). Fields and modes are reported at the first
     mesh's vertices, whatever the refinement.
     """
     import ngsolve as ng
@@ -86,7 +88,7 @@ def solve_drop(
     save_alphas = np.array([alphas[np.argmin(abs(alphas - a))] for a in save_alphas])
     with ng.TaskManager():
         cell = build_cell(r, z, film_height, radius, spec)
-        problem = NeoHookeanCell(cell, newton, element, condense)
+        problem = NeoHookeanCell(cell, newton, element, condense, axis_penalty)
         sr, sz, snormal = _surface_reference_points(cell)
         vr, vz, tris = problem.mesh_arrays()
         nsave = len(save_alphas)
@@ -141,7 +143,7 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
         "stress_unit": "shear modulus G",
         "film_height_lc": cell.film_height,
         "cell_radius_lc": cell.radius,
-        "formulation": "axisymmetric incompressible neo-Hookean, %s, Newton + UMFPACK" % problem.element_description,
+        "formulation": "axisymmetric incompressible neo-Hookean, %s, Newton + UMFPACK" % problem.formulation_description,
         "continuation_steps": curve.steps,
         "continuation_failed_steps": curve.failed_steps,
         "continuation_tip_steps": curve.tip_steps,

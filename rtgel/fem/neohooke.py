@@ -21,6 +21,15 @@ The paper's FEM model (Materials and Methods), with NGSolve in place of COMSOL:
 * Boundary conditions: base bonded (u = 0), u_r = 0 on the axis and on the outer side (symmetry with
   the neighbouring cells), the free surface traction-free (surface tension plays no part after
   gelation).
+* Near the axis the r-weighted energy and constraint hardly see what the elements do, so with
+  p2bubble_p1disc a discrete state can fold along the axis (pointwise det F far from 1, even < 0) at
+  almost no cost. An optional axis penalty (AxisPenalty, config.yaml fem.axis_penalty) adds
+
+      (k/2) integral of w(r) (det F - 1)^2 dr dz,   w(r) = max(0, 1 - r/width),
+
+  not weighted by r. It vanishes with its derivative wherever det F = 1, as it does in the continuum,
+  so it is consistent (like grad-div stabilisation): it only removes the discrete axis fold
+  (docs/physics.md#axis-penalty).
 * Solved by Newton on the saddle point (rtgel.fem.newton); the tolerance is absolute (G = 1,
   lengths in l_c).
 
@@ -32,6 +41,8 @@ Both u_z(tip) and u_z(edge) are recorded, so (h0 + u_z(tip)) / h0 can be formed 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .newton import NewtonSettings, SaddlePointNewton
@@ -39,6 +50,35 @@ from .newton import NewtonSettings, SaddlePointNewton
 
 #: The mixed elements (config.yaml fem.element; docs/physics.md#incompressibility).
 ELEMENTS = ("taylor_hood", "p2bubble_p1disc")
+
+
+@dataclass(frozen=True)
+class AxisPenalty:
+    """The consistent penalty on det F - 1 near the axis (config.yaml fem.axis_penalty;
+    docs/physics.md#axis-penalty): (strength/2) integral of w(r) (det F - 1)^2 dr dz with the hat
+    w(r) = max(0, 1 - r/width). Not weighted by r, so on the axis it outweighs the r-weighted energy
+    and constraint: strength in G l_c (the r-weighted energy's weight at r = strength), width in l_c.
+    strength 0: off, the plain formulation."""
+
+    strength: float = 0.0
+    width: float = 0.2
+
+    def __post_init__(self):
+        if not (np.isfinite(self.strength) and self.strength >= 0):
+            raise ValueError(f"fem.axis_penalty.strength must be finite and >= 0 (got {self.strength})")
+        if not (np.isfinite(self.width) and self.width > 0):
+            raise ValueError(f"fem.axis_penalty.width must be finite and > 0 (got {self.width})")
+
+    @property
+    def enabled(self) -> bool:
+        return self.strength > 0
+
+    def description(self) -> str:
+        """In words, for the datasets' metadata."""
+        if not self.enabled:
+            return "none"
+        return (f"(k/2) integral of max(0, 1 - r/w) (det F - 1)^2 dr dz, not r-weighted, k = {self.strength:g} G l_c, "
+                f"w = {self.width:g} l_c")
 
 
 def mixed_space(mesh, order: int, element: str = "taylor_hood", condense: bool = True):
@@ -79,11 +119,13 @@ class NeoHookeanCell(SaddlePointNewton):
     state, the inertia check) comes from rtgel.fem.newton.
     """
 
-    def __init__(self, cell, newton: NewtonSettings | None = None, element: str = "taylor_hood", condense: bool = True):
+    def __init__(self, cell, newton: NewtonSettings | None = None, element: str = "taylor_hood", condense: bool = True,
+                 axis_penalty: AxisPenalty | None = None):
         import ngsolve as ng
 
         self.cell = cell
         self.element = element
+        self.axis_penalty = axis_penalty or AxisPenalty()
         mesh = cell.mesh
         self.fes, condense = mixed_space(mesh, cell.spec.order, element, condense)
         gf = ng.GridFunction(self.fes)
@@ -99,9 +141,13 @@ class NeoHookeanCell(SaddlePointNewton):
         J = ng.Det(F)
         W = 0.5 * (ng.Trace(C) - 3)
         energy = W - p * (J - 1) - load * u[1]
+        lagrangian = energy * r
+        if self.axis_penalty.enabled:
+            k, width = self.axis_penalty.strength, self.axis_penalty.width
+            lagrangian = lagrangian + 0.5 * k * ng.IfPos(width - r, 1 - r / width, 0) * (J - 1) ** 2
         form = ng.BilinearForm(self.fes, symmetric=False, condense=condense)
-        form += ng.Variation((energy * r).Compile() * ng.dx)
-        self._lagrangian = energy * r  # for the uncondensed tangent of the stability test
+        form += ng.Variation(lagrangian.Compile() * ng.dx)
+        self._lagrangian = lagrangian  # for the uncondensed tangent of the stability test
 
         # The load vector d(residual)/d(load) = -(e_z, v) r: for the tangent predictor and tip control.
         (v, q) = self.fes.TestFunction()
@@ -131,7 +177,7 @@ class NeoHookeanCell(SaddlePointNewton):
         """Rebuild the problem on `cell` (its mesh refined, rtgel.fem.adapt), keeping the solver's
         counters and the output vertices; the state is zero until the caller transfers it."""
         kept = {k: getattr(self, k) for k in ("assemblies", "factorisations", "residual_evaluations", "output_vertices")}
-        settings = (self.newton_settings, self.element, self.condense)
+        settings = (self.newton_settings, self.element, self.condense, self.axis_penalty)
         self.__dict__.clear()  # every form, space and cache belonged to the old mesh
         self.__init__(cell, *settings)
         self.__dict__.update(kept)
@@ -143,6 +189,13 @@ class NeoHookeanCell(SaddlePointNewton):
         if self.element == "taylor_hood":
             return "Taylor-Hood P%d/P%d" % (k, k - 1)
         return "P2 + cubic bubbles / discontinuous P1" + (" (bubbles and linear pressures condensed)" if self.condense else "")
+
+    @property
+    def formulation_description(self) -> str:
+        """The element and, where on, the axis penalty, in words (the datasets' `formulation`)."""
+        if not self.axis_penalty.enabled:
+            return self.element_description
+        return f"{self.element_description}, axis penalty {self.axis_penalty.description()}"
 
     @staticmethod
     def deformation_gradient(u):

@@ -273,6 +273,14 @@ properties:
           resolve: {enum: [retrace, transfer]}
           max_refinements: {type: integer, minimum: 0}
           max_dofs: {type: integer, minimum: 0}
+      axis_penalty:
+        type: object
+        description: "consistent penalty on det F - 1 near the axis (rtgel.fem.neohooke.AxisPenalty; empty - off)"
+        default: {}
+        additionalProperties: false
+        properties:
+          strength: {type: number, minimum: 0, maximum: 1000}
+          width: {type: number, exclusiveMinimum: 0, maximum: 4.4}
       threads: {type: integer, minimum: 1}
 
   fem3d:
