@@ -14,11 +14,13 @@ continuous fields by interpolation from a copy of the mesh taken before the refi
 pressures by NGSolve's prolongation; its prolongation of a P2 field drops the high-order part,
 hence the copy).
 
-The refined mesh's equilibrium at the same load is then found by following the path again from
-alpha = 0 on it (resolve "retrace", the default): Newton from the transferred state (resolve
-"transfer") converges, but to another discrete equilibrium whose elements on the axis carry a det F
-far from 1 that the r-weighted energy and constraint hardly see, and worse with every refinement
-(measured in docs/physics.md#adaptive-refinement).
+The refined mesh's equilibrium at the same load is then found by Newton from the transferred state
+(resolve "transfer", config.yaml's choice) where the problem carries the axis penalty
+(rtgel.fem.neohooke.AxisPenalty, on in config.yaml): without it that Newton converges to another
+discrete equilibrium whose elements on the axis carry a det F far from 1 that the r-weighted energy
+and constraint hardly see, worse with every refinement (docs/physics.md#adaptive-refinement). So
+the library's default is resolve "retrace", which follows the path again from alpha = 0 on the
+refined mesh, right with or without the penalty and several times dearer.
 
 Settings (config.yaml fem.adapt): on or off, the two thresholds, the largest number of
 refinements and of dofs, how to re-solve. Each refinement is logged and kept (Refinement).
@@ -56,7 +58,7 @@ class AdaptSettings:
     max_refinements: int = 12
     max_dofs: int = 12000
     #: how the refined mesh gets its equilibrium: "retrace" (the path from alpha = 0 again) or
-    #: "transfer" (Newton at the same load from the exactly transferred state)
+    #: "transfer" (Newton at the same load from the exactly transferred state: with the axis penalty only)
     resolve: str = "retrace"
 
     def __post_init__(self):
