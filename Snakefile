@@ -16,11 +16,17 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
+# The start-up checks remember what they accepted, so that a start-up with the same config, schema
+# and packages skips jsonschema and matplotlib (rtgel.memo, docs/design.md#start-up).
+SCHEMA_MEMO = ".snakemake/rtgel-schema.json"
+COLOUR_MEMO = ".snakemake/rtgel-colours.json"
+
+
 # The config against workflow/schemas/config.schema.yaml, its defaults filled in: rtgel.config_values
 # (stricter than Snakemake's `validate`, naming the key in a message of bounded size, refusing a
 # config that expands without bound, and quicker to start).
 check_config_files(workflow.configfiles)
-apply_schema(config)
+apply_schema(config, memo=SCHEMA_MEMO)
 
 
 include: "workflow/rules/common.smk"

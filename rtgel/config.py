@@ -8,11 +8,9 @@ functions with the resolved config; everything here is plain Python, tested with
 
 from __future__ import annotations
 
-import json
-import os
-
 from .config_limits import MAX_HEIGHTS, MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
 from .config_values import check_values
+from .memo import installation_id, read_memo, write_memo
 
 # The Snakefile imports this module at start-up, which must stay quick (docs/design.md#start-up): the
 # modules that pull in scipy, pandas or xarray (calibration, stats, fem, measurements) are imported
@@ -162,14 +160,15 @@ def fit_experiment(cfg, dataset) -> dict | None:
 # cross-checks
 
 
-def check_config(cfg, colour_memo=None) -> None:
+def check_config(cfg, colour_memo=None, schema_memo=None) -> None:
     """What the JSON schema cannot express; stops before any job runs, naming the key (and, for a bad
     measurement file, the file and row): every number finite, integers ints, ordered pairs ordered
     (rtgel.config_values), then every cross-reference resolved and no two inputs sharing a job key.
 
-    Reads every declared measurement file once. `colour_memo`: see check_colours.
+    Reads every declared measurement file once. `colour_memo`: see check_colours; `schema_memo`: see
+    rtgel.config_values.apply_schema.
     """
-    check_values(cfg)
+    check_values(cfg, schema_memo)
     check_job_sizes(cfg)
     _check_experiments(cfg)
     _check_synthetic(cfg)
@@ -376,14 +375,6 @@ def _colour_settings(plotting):
                 yield f"plotting.{prefix}{key}", "colormap" if key in COLORMAP_KEYS else "colour", value
 
 
-def _matplotlib_id() -> str:
-    """Which matplotlib is installed (its package file and that file's time stamp), found without importing it."""
-    import importlib.util
-
-    origin = importlib.util.find_spec("matplotlib").origin
-    return f"{origin}@{os.stat(origin).st_mtime_ns}"
-
-
 def check_colours(plotting, memo=None) -> None:
     """ValueError naming the first colour or colormap of the plotting section that matplotlib does not
     know (here, not as a traceback in the figure job); matplotlib.colors and its colormap registry
@@ -391,10 +382,9 @@ def check_colours(plotting, memo=None) -> None:
     start-up whose names are all remembered does not import matplotlib (0.1-0.3 s of every no-op run,
     docs/design.md#start-up)."""
     settings = list(_colour_settings(plotting))
-    known, key = set(), _matplotlib_id()
-    if memo is not None and os.path.exists(memo):
-        with open(memo, encoding="utf-8") as f:
-            known = {tuple(x) for x in json.load(f).get(key, [])}
+    key = installation_id("matplotlib")
+    remembered = read_memo(memo).get(key)
+    known = {tuple(x) for x in remembered if isinstance(x, list)} if isinstance(remembered, list) else set()
     if all((kind, value) in known for _, kind, value in settings):
         return
     from matplotlib import colormaps
@@ -408,16 +398,6 @@ def check_colours(plotting, memo=None) -> None:
             raise ValueError(f"config: {where} = {value!r} is not a matplotlib colour (a name such as 'tab:blue', "
                              "'#4477aa' or 'C0')")
     if memo is not None:
-        _remember(memo, key, known | {(kind, value) for _, kind, value in settings})
+        write_memo(memo, {key: sorted(known | {(kind, value) for _, kind, value in settings})})
 
 
-def _remember(memo, key, accepted):
-    """Write the memo of check_colours (atomically; not at all where the folder cannot be written)."""
-    tmp = f"{memo}.{os.getpid()}.tmp"
-    try:
-        os.makedirs(os.path.dirname(memo) or ".", exist_ok=True)
-        with open(tmp, "w", encoding="utf-8") as f:
-            json.dump({key: sorted(accepted)}, f)
-        os.replace(tmp, memo)
-    except OSError:
-        pass  # a read-only folder: the next start-up checks with matplotlib again

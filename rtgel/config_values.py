@@ -25,12 +25,16 @@ rtgel.config do.
 from __future__ import annotations
 
 import copy
+import hashlib
+import json
 import math
 import reprlib
 from functools import lru_cache
 from pathlib import Path
 
 import yaml
+
+from .memo import installation_id, read_memo, write_memo
 
 #: The schema config.yaml is validated against (the Snakefile's `validate`).
 SCHEMA = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
@@ -130,13 +134,73 @@ def _defaults_validator():
     return validators.extend(base, {"properties": _set_defaults(base.VALIDATORS["properties"])})(strict.schema)
 
 
-def apply_schema(cfg) -> None:
+def apply_schema(cfg, memo=None) -> None:
     """Validate `cfg` as check_values does, then fill in the schema's defaults (in place). What the
     Snakefile runs instead of Snakemake's `validate`, which parses the schema again with
-    pure-Python YAML (a tenth of a no-op run's start-up) and quotes whole values in its messages."""
-    check_values(cfg)
+    pure-Python YAML (a tenth of a no-op run's start-up) and quotes whole values in its messages.
+
+    `memo`: a JSON file (rtgel.memo) remembering the last config this validator accepted and that
+    config with its defaults. A start-up with the same config, schema, rtgel.config_values and
+    jsonschema takes the remembered result without importing jsonschema (about 0.1 s of every no-op
+    run, docs/design.md#start-up); anything else is validated in full. The filled config is
+    validated strictly too, so the memo vouches for both.
+    """
+    check_config_size(cfg)
+    check_finite(cfg)
+    raw = _plain_json(cfg)
+    remembered = _remembered(memo)
+    if raw is not None and remembered.get("raw") == _digest(raw):
+        filled = json.loads(remembered["config"])
+        cfg.clear()
+        cfg.update(filled)
+        return
+    check_schema_strictly(cfg)
     for _ in _defaults_validator().iter_errors(cfg):  # every error was refused above
         pass
+    check_schema_strictly(cfg)  # a schema default that breaks the schema is refused too
+    filled = _plain_json(cfg)
+    if memo is not None and raw is not None and filled is not None:
+        write_memo(memo, {"validator": _validator_id(), "raw": _digest(raw), "filled": _digest(filled),
+                          "config": filled})
+
+
+def _plain_json(cfg) -> str | None:
+    """`cfg` as JSON text when JSON gives it back exactly (the same types, key order and repr, which
+    Snakemake's params compare); None when it holds anything else (a date, a tuple, an OrderedDict
+    from a JSON config file, a key that is not a string), which is then never remembered."""
+
+    def plain(node):
+        kind = type(node)
+        if kind is dict:
+            return all(type(k) is str and plain(v) for k, v in node.items())
+        if kind is list:
+            return all(plain(v) for v in node)
+        return node is None or kind in (str, int, bool) or (kind is float and math.isfinite(node))
+
+    return json.dumps(cfg) if plain(cfg) else None
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _validator_id() -> str:
+    """What decides the validator's answer: the schema, this module's checks and the jsonschema installed."""
+    h = hashlib.sha256(SCHEMA.read_bytes())
+    h.update(Path(__file__).read_bytes())
+    h.update(installation_id("jsonschema").encode())
+    return h.hexdigest()
+
+
+def _remembered(memo) -> dict:
+    """The memo of apply_schema when this validator wrote it and its config is whole, else {}."""
+    remembered = read_memo(memo)
+    if not remembered or remembered.get("validator") != _validator_id():
+        return {}
+    config = remembered.get("config")
+    if not isinstance(config, str) or _digest(config) != remembered.get("filled") or not config.startswith("{"):
+        return {}  # edited or damaged inside: its config is not the one it vouches for
+    return remembered
 
 
 def check_schema_strictly(cfg) -> None:
@@ -194,9 +258,13 @@ def check_config_files(paths) -> None:
             yaml.load(f, Loader=_UniqueKeyLoader)  # noqa: S506 (a safe loader's subclass)
 
 
-def check_values(cfg) -> None:
+def check_values(cfg, memo=None) -> None:
     """Every value of the config: its size, finite numbers, then the schema read strictly (run before
-    Snakemake's own validation, whose messages quote the whole offending value)."""
+    Snakemake's own validation, whose messages quote the whole offending value). `memo`: that of
+    apply_schema; a config it remembers accepting (before or after its defaults) skips the schema."""
     check_config_size(cfg)
     check_finite(cfg)
+    text = _plain_json(cfg) if memo is not None else None
+    if text is not None and _digest(text) in {_remembered(memo).get(k) for k in ("raw", "filled")}:
+        return
     check_schema_strictly(cfg)

@@ -8,11 +8,14 @@ and a length; colours and colormaps are matplotlib's; a config's error text is b
 they use against the library they stand for.
 """
 
+import copy
+import json
 import math
 import os
 import subprocess
 import sys
 import textwrap
+from collections import OrderedDict
 from pathlib import Path
 
 import pytest
@@ -21,7 +24,14 @@ import yaml
 from conftest import run_snakemake
 from test_bad_input_config import edited, refusal, start_up, tiny_config
 from rtgel import config_limits
+from rtgel.config import check_config
 from rtgel.config_values import MAX_QUOTED, apply_schema, check_values
+
+
+def _get(cfg, path):
+    for key in path:
+        cfg = cfg[key]
+    return cfg
 
 
 def _set(cfg, path, value):
@@ -353,3 +363,99 @@ def test_a_remembered_start_up_does_not_import_matplotlib(tmp_path):
     first, second = (subprocess.run([sys.executable, "-c", code, memo, tests], capture_output=True, text=True, check=True)
                      for _ in range(2))
     assert (first.stdout.strip(), second.stdout.strip()) == ("True", "False"), second.stderr[-2000:]
+
+
+# ------------------------------------------------------------------ the schema memo (start-up)
+
+
+def _remembered_start_up(cfg, memo):
+    """The Snakefile's start-up with its memos (both in the memo's folder)."""
+    apply_schema(cfg, memo=memo)
+    check_config(cfg, colour_memo=memo.with_name("colours.json"), schema_memo=memo)
+
+
+def test_the_schema_memo_gives_exactly_the_config_a_full_check_gives(tmp_path):
+    """Checked against the memo-less path: the remembered config (second start-up) has the repr of the
+    one validated and filled in full (Snakemake compares params by repr, so any difference of type or
+    key order would rerun jobs), and check_config accepts it."""
+    memo = tmp_path / ".snakemake" / "schema.json"
+    full, first, second = tiny_config(), tiny_config(), tiny_config()
+    apply_schema(full)
+    _remembered_start_up(first, memo)
+    written = memo.read_text()
+    _remembered_start_up(second, memo)
+    assert repr(first) == repr(full) and repr(second) == repr(full)
+    assert memo.read_text() == written  # a hit rewrites nothing
+
+
+def test_a_remembered_start_up_does_not_import_jsonschema(tmp_path):
+    """What the memo is for: the second start-up's schema checks leave jsonschema unimported."""
+    code = textwrap.dedent("""\
+        import sys
+        from pathlib import Path
+        sys.path.insert(0, sys.argv[2])
+        from conftest import tiny_config
+        from rtgel.config import check_config
+        from rtgel.config_values import apply_schema
+        cfg, memo = tiny_config(), Path(sys.argv[1])
+        apply_schema(cfg, memo=memo)
+        check_config(cfg, colour_memo=memo.with_name("colours.json"), schema_memo=memo)
+        print("jsonschema" in sys.modules)
+        """)
+    memo, tests = str(tmp_path / "schema.json"), str(Path(__file__).parent)
+    first, second = (subprocess.run([sys.executable, "-c", code, memo, tests], capture_output=True, text=True, check=True)
+                     for _ in range(2))
+    assert (first.stdout.strip(), second.stdout.strip()) == ("True", "False"), second.stderr[-2000:]
+
+
+@pytest.mark.parametrize("edit", [
+    lambda c: c["shapes"].update(n_profile_points=float(c["shapes"]["n_profile_points"])),  # integer as float
+    lambda c: c["fit"].update(alpha_tilde_bounds=[1.0, 0.5]),                              # not increasing
+    lambda c: c["archive"].update(name="../x"),                                            # pattern
+    lambda c: c["fem"].update(no_such_key=1),                                              # additionalProperties
+])
+def test_the_schema_memo_never_hides_a_bad_config(tmp_path, edit):
+    """A memo holding the good config does not let a changed, bad one through: refused with the message
+    of the memo-less check (checked against it), and the memo still vouches only for the good one."""
+    memo = tmp_path / "schema.json"
+    _remembered_start_up(tiny_config(), memo)
+    written = memo.read_text()
+    bad = tiny_config()
+    edit(bad)
+    expected = refusal(copy.deepcopy(bad))
+    with pytest.raises(ValueError) as info:
+        _remembered_start_up(bad, memo)
+    assert str(info.value) == expected
+    assert memo.read_text() == written
+
+
+@pytest.mark.parametrize("damage", [
+    lambda text: text[: len(text) // 2],                                       # truncated
+    lambda text: "[1, 2]",                                                     # not an object
+    lambda text: text.replace('"validator": "', '"validator": "0'),            # another validator wrote it
+    lambda text: json.dumps({**json.loads(text), "config": 5}),                # wrong shape
+    lambda text: json.dumps({**json.loads(text), "config": "{}"}),             # its config edited
+])
+def test_a_damaged_or_foreign_schema_memo_is_a_full_check(tmp_path, damage):
+    """A memo that is not this validator's, well formed, is a miss: the config is checked in full
+    (the same result as without a memo) and the memo written again."""
+    memo = tmp_path / "schema.json"
+    _remembered_start_up(tiny_config(), memo)
+    good = memo.read_text()
+    memo.write_text(damage(good))
+    cfg, full = tiny_config(), tiny_config()
+    apply_schema(full)
+    apply_schema(cfg, memo=memo)
+    assert repr(cfg) == repr(full) and memo.read_text() == good
+
+
+def test_a_config_json_would_not_give_back_is_not_remembered(tmp_path):
+    """A config holding what JSON does not give back exactly (an OrderedDict, as Snakemake reads a JSON
+    config file) is validated in full every time and never remembered, so its params keep their repr."""
+    memo = tmp_path / "schema.json"
+    for path in (("fem",), ("fem", "mesh")):
+        cfg = tiny_config()
+        _set(cfg, path, OrderedDict(_get(cfg, path)))
+        apply_schema(cfg, memo=memo)
+        assert not memo.exists()
+        assert type(_get(cfg, path)) is OrderedDict

@@ -1,10 +1,11 @@
 # Archive the run's datasets with a manifest, and compare them with a reference (rtgel.archive, rtgel.compare).
-# Included last, so dataset_targets() (rules/common.smk) sees every rule of the other stages.
 
 
 rule archive:
     input:
-        dataset_targets(),
+        # an input function: collected from every rule when the archive is wanted (`snakemake all`),
+        # not at every start-up (docs/design.md#start-up)
+        lambda wildcards: dataset_targets(),
     output:
         archive_path(),
     log:

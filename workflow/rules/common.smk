@@ -34,7 +34,7 @@ COMPARE = f"{RESULTS}/compare"
 REPORT = "../report"
 
 
-check_config(config, colour_memo=".snakemake/rtgel-colours.json")
+check_config(config, colour_memo=COLOUR_MEMO, schema_memo=SCHEMA_MEMO)
 
 
 # Params that decide which jobs rerun (docs/design.md#freshness): a job's params hold what its result
