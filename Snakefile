@@ -8,7 +8,7 @@ import sys
 from snakemake.utils import min_version
 
 from rtgel.config_values import apply_schema, check_config_files
-from rtgel.runs import claim_workdir, remove_damaged_datasets, stop_note
+from rtgel.runs import claim_workdir, remove_damaged_files, stop_note
 
 min_version("9.0")
 
@@ -39,11 +39,12 @@ include: "workflow/rules/archive.smk"
 
 
 # The locks and temporaries of a killed run go before this run takes its own (rtgel.runs).
-# A damaged dataset (a truncated copy) is removed, so that its job remakes it (rtgel.runs).
+# A damaged intermediate (a truncated copy of a dataset, table or archive) is removed, so that its job
+# remakes it (rtgel.runs).
 if workflow.is_main_process:
     for leftover in claim_workdir(RESULTS):
         print(f"removed {leftover}, left by a run that was killed", file=sys.stderr)
-    for damaged, reason in remove_damaged_datasets(RESULTS):
+    for damaged, reason in remove_damaged_files(RESULTS):
         print(f"removed {damaged}: {reason}; its job makes it again", file=sys.stderr)
 
 

@@ -134,17 +134,74 @@ def dataset_damage(path) -> str | None:
     return f"truncated: {size} of its {end} bytes" if size < end else None
 
 
-def remove_damaged_datasets(results="results", workdir=".") -> list[tuple[Path, str]]:
-    """Remove the damaged NetCDF files under `results` (dataset_damage), so that Snakemake remakes
-    them as missing outputs; returns each with the reason. The workflow writes every file
-    atomically (rtgel.datasets), so a damaged one is no write in progress but a copy or disk gone
-    wrong, and no job can use it."""
+#: How much of a table's head and tail table_damage reads (a row is far shorter).
+TABLE_PROBE_BYTES = 1 << 16
+#: A tar file is a whole number of these blocks (POSIX.1), which its gzip trailer's size shows.
+TAR_BLOCK = 512
+
+
+def table_damage(path) -> str | None:
+    """Why the CSV table `path` is damaged, or None: empty, cut inside a row (every table the workflow
+    writes ends with a newline, pandas' to_csv), or its last row has another number of fields than
+    its header. Reads its first and last TABLE_PROBE_BYTES only, so a cut that falls exactly at the
+    end of a row goes unseen."""
+    path = Path(path)
+    size = path.stat().st_size
+    if size == 0:
+        return "empty"
+    with open(path, "rb") as f:
+        head = f.read(TABLE_PROBE_BYTES)
+        f.seek(max(0, size - TABLE_PROBE_BYTES))
+        tail = f.read()
+    if not tail.endswith(b"\n"):
+        return "truncated: its last row has no end of line"
+    header, last = head.split(b"\n", 1)[0], tail[:-1].rsplit(b"\n", 1)[-1]
+    if b'"' in header + last:  # a quoted field may hold commas or line breaks: no count from one line
+        return None
+    fields, wanted = last.count(b",") + 1, header.count(b",") + 1
+    return f"truncated: its last row has {fields} of its {wanted} fields" if fields != wanted else None
+
+
+def archive_damage(path) -> str | None:
+    """Why the gzip-compressed tar archive `path` is damaged, or None: not gzip, or its last four bytes
+    (the gzip trailer's uncompressed size, RFC 1952) are no whole number of tar blocks, as in a
+    truncated copy, which ends inside the compressed data. Reads 2 bytes and 4: a truncated copy
+    passes by chance once in TAR_BLOCK."""
+    path = Path(path)
+    with open(path, "rb") as f:
+        if f.read(2) != b"\x1f\x8b":
+            return "not a gzip file"
+        f.seek(0, os.SEEK_END)
+        if f.tell() < 18:  # a gzip header and trailer alone take 18 bytes
+            return "truncated: shorter than a gzip stream"
+        f.seek(-4, os.SEEK_END)
+        size = int.from_bytes(f.read(4), "little")
+    return f"truncated: its gzip trailer gives {size} bytes, no whole number of tar blocks" if size % TAR_BLOCK else None
+
+
+#: The damage check of each kind of file under results/ that a later rule reads back.
+DAMAGE_CHECKS = {".nc": dataset_damage, ".csv": table_damage, ".tar.gz": archive_damage}
+
+
+def file_damage(path) -> str | None:
+    """Why the intermediate `path` is damaged (the check of its kind in DAMAGE_CHECKS), or None; None
+    for a kind no rule reads back (figures, logs)."""
+    name = Path(path).name
+    check = next((c for suffix, c in DAMAGE_CHECKS.items() if name.endswith(suffix)), None)
+    return check(path) if check is not None else None
+
+
+def remove_damaged_files(results="results", workdir=".") -> list[tuple[Path, str]]:
+    """Remove the damaged intermediates under `results` (file_damage: NetCDF datasets, CSV tables,
+    archives), so that Snakemake remakes them as missing outputs; returns each with the reason. The
+    workflow writes every file atomically (rtgel.datasets), so a damaged one is no write in progress
+    but a copy or disk gone wrong, and no job can use it."""
     removed = []
     for root, _, files in os.walk(Path(workdir) / results):
         for name in sorted(files):
             path = Path(root) / name
-            if name.endswith(".nc") and not name.startswith(".") and path.is_file():
-                reason = dataset_damage(path)
+            if not name.startswith(".") and path.is_file():
+                reason = file_damage(path)
                 if reason is not None:
                     path.unlink(missing_ok=True)
                     removed.append((path.relative_to(workdir), reason))

@@ -1,7 +1,7 @@
 """A result is never older than its data (docs/design.md#freshness).
 
 A data file's content, not its modification time, decides whether the jobs that read it rerun (its
-sha256 is a params entry); a damaged dataset is found at start-up and remade; the order the drops
+sha256 is a params entry); a damaged intermediate (dataset, table, archive) is found at start-up and remade; the order the drops
 are written in and the thread count rerun nothing. The fast tests check the pieces against what
 they stand for (the checksum against content and mtime, the damage check against what the NetCDF
 reader can open); the slow ones run the workflow on the tests' tiny config.
@@ -9,15 +9,19 @@ reader can open); the slow ones run the workflow on the tests' tiny config.
 
 import os
 import shutil
+import tarfile
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 import xarray as xr
 
 from conftest import run_snakemake
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.measurements import MeasurementError
-from rtgel.runs import dataset_damage, file_checksums, remove_damaged_datasets
+from rtgel.archive import write_archive
+from rtgel.runs import dataset_damage, file_checksums, file_damage, remove_damaged_files
 
 OLD = 946684800  # 1 January 2000: an mtime older than any output
 
@@ -62,17 +66,83 @@ def test_a_truncated_dataset_is_found_as_the_reader_fails_on_it(tmp_path):
     assert dataset_damage(tmp_path / "text.nc") == "not a NetCDF-4 (HDF5) file"
 
 
-def test_only_damaged_datasets_are_removed(tmp_path):
+def _small_table(path):
+    """A table as the fit scripts write theirs (pandas, float_format %.8g), with a quoted text column."""
+    rows = [{"dataset": f"set_{i}", "G_Pa": 1000.0 + 17.3 * i, "n": i, "note": "a, b" if i % 7 == 0 else ""}
+            for i in range(300)]
+    pd.DataFrame(rows).to_csv(path, index=False, float_format="%.8g")
+
+
+def _small_archive(path):
+    """An archive as the workflow writes it (rtgel.archive.write_archive) of a dataset and a table."""
+    root = path.parent / "run"
+    (root / "results").mkdir(parents=True)
+    _small_dataset(root / "results" / "d.nc")
+    _small_table(root / "results" / "t.csv")
+    write_archive(path, [root / "results" / "d.nc", root / "results" / "t.csv"], name="t", config={}, root=root)
+
+
+def _reads_back(kind, path, original):
+    """Whether the kind's own reader gives the original's content back from `path` (independent of the check)."""
+    try:
+        if kind == "nc":
+            return read_dataset(path).identical(read_dataset(original))
+        if kind == "csv":
+            return pd.read_csv(path).equals(pd.read_csv(original))
+        with tarfile.open(path, "r:gz") as cut, tarfile.open(original, "r:gz") as whole:
+            return [(m.name, cut.extractfile(m).read()) for m in cut if m.isfile()] == \
+                   [(m.name, whole.extractfile(m).read()) for m in whole if m.isfile()]
+    except Exception:
+        return False
+
+
+KINDS = {"nc": _small_dataset, "csv": _small_table, "tar.gz": _small_archive}
+
+
+@pytest.mark.parametrize("kind", sorted(KINDS))
+@pytest.mark.parametrize("kept", [0.1, 0.5, 0.97])
+def test_each_kind_of_intermediate_cut_short_is_found(tmp_path, kind, kept):
+    """Every kind of file a later rule reads back (datasets, tables, archives): the intact one passes, a
+    copy cut short is found truncated, checked against its own reader, which does not give the
+    original back from the cut copy. The cut falls inside a row of a table (one at a row's end is
+    invisible to the check, docs/design.md#freshness)."""
+    good, cut = tmp_path / f"good.{kind}", tmp_path / f"cut.{kind}"
+    KINDS[kind](good)
+    data = good.read_bytes()
+    end = int(len(data) * kept)
+    end -= data[end - 1 : end] == b"\n"
+    cut.write_bytes(data[:end])
+    assert file_damage(good) is None and _reads_back(kind, good, good)
+    assert file_damage(cut).startswith("truncated"), file_damage(cut)
+    assert not _reads_back(kind, cut, good)
+
+
+def test_files_of_the_wrong_kind_or_empty_are_found():
+    """Not what its name says (a text file named .nc or .tar.gz), or an empty table."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        for name, text, reason in [("x.nc", "text", "not a NetCDF-4 (HDF5) file"), ("x.tar.gz", "text", "not a gzip file"),
+                                   ("x.csv", "", "empty"), ("x.csv", "a,b\n1,2", "truncated: its last row has no end of line")]:
+            path = Path(folder, name)
+            path.write_text(text)
+            assert file_damage(path) == reason
+
+
+def test_only_damaged_intermediates_are_removed(tmp_path):
     results = tmp_path / "results" / "fem"
     results.mkdir(parents=True)
     _small_dataset(results / "good.nc")
     data = (results / "good.nc").read_bytes()
     (results / "cut.nc").write_bytes(data[:1000])
     (results / ".cut.nc.abcd1234.part").write_bytes(data[:1000])  # a write in progress: not a result
-    (results / "table.csv").write_text("a\n1\n")
-    removed = remove_damaged_datasets("results", workdir=tmp_path)
-    assert [(str(p), r.split(":")[0]) for p, r in removed] == [("results/fem/cut.nc", "truncated")]
-    assert sorted(p.name for p in results.iterdir()) == [".cut.nc.abcd1234.part", "good.nc", "table.csv"]
+    (results / "table.csv").write_text("a,b\n1,2\n")
+    (results / "cut.csv").write_text("a,b\n1,2\n3")
+    (results / "figure.png").write_bytes(b"\x89PNG")  # no rule reads a figure back: not checked
+    removed = remove_damaged_files("results", workdir=tmp_path)
+    assert [(str(p), r.split(":")[0]) for p, r in removed] == [("results/fem/cut.csv", "truncated"),
+                                                              ("results/fem/cut.nc", "truncated")]
+    assert sorted(p.name for p in results.iterdir()) == [".cut.nc.abcd1234.part", "figure.png", "good.nc", "table.csv"]
 
 
 # ------------------------------------------------------------------ the workflow
@@ -129,3 +199,21 @@ def test_order_and_threads_rerun_nothing_and_a_truncated_curve_is_remade(tmp_pat
     assert dataset_damage(curve) is None and after["h0_over_lc"].size == 2
     # the remade curve is the one the first run made (the same solve; tolerance for the solver's rounding)
     np.testing.assert_allclose(after["stretch"].values, before["stretch"].values, rtol=1e-9, equal_nan=True)
+
+
+@pytest.mark.slow
+def test_a_truncated_table_is_remade_before_the_rule_that_reads_it(tmp_path, tiny):
+    """The table kind in the workflow: a cut copy of results/fits/beta.csv (read by fit_summary) is
+    removed at start-up with a message naming it, and remade; the summary is that of the first run
+    (checked against it; the same fit, tolerance for its rounding)."""
+    tiny["fit"].update(use_fem=False, beta_source="shapes")
+    target, table = "results/fits/summary.csv", tmp_path / "results/fits/beta.csv"
+    run_snakemake(tmp_path, tiny, target)
+    before = pd.read_csv(tmp_path / target)
+    data = table.read_bytes()
+    table.write_bytes(data[: len(data) - 3])  # inside the last row
+    (tmp_path / target).unlink()
+    rerun = run_snakemake(tmp_path, tiny, target)
+    assert "removed results/fits/beta.csv: truncated" in rerun.stderr, rerun.stderr[-3000:]
+    assert file_damage(table) is None
+    pd.testing.assert_frame_equal(pd.read_csv(tmp_path / target), before, rtol=1e-9)
