@@ -6,6 +6,13 @@ terminal alone. ``job_log(snakemake)``, the first call of every script in script
 logging and warnings to its log, writes there the data files the job read with their checksums
 (its params entry ``data``, rtgel.runs.file_checksums) and, when the process ends, either the
 traceback of the exception that ended it or a closing line with the outputs and the CPU time.
+
+A job stopped by SIGTERM (Snakemake passes it on to its jobs when it is stopped so; a cluster's
+scheduler sends it at a time limit) writes so in its log, with where it was, and exits with the
+conventional code 128 + 15 = 143 through SystemExit, so that its unfinished writes remove their
+temporaries (rtgel.datasets.atomic_path). Python runs the handler between bytecodes: a job inside a
+long call of compiled code (an NGSolve solve) stops when that call returns. SIGKILL cannot be
+caught: a job killed so leaves its log as it was (docs/design.md#job-logs).
 """
 
 from __future__ import annotations
@@ -13,6 +20,7 @@ from __future__ import annotations
 import atexit
 import logging
 import resource
+import signal
 import sys
 import time
 import traceback
@@ -46,6 +54,16 @@ def job_log(snakemake) -> logging.Logger:
             log.info("done: %s; %.2f s CPU, peak memory %.0f MB", ", ".join(map(str, snakemake.output)),
                      time.process_time() - state["cpu"], peak_mb)
 
+    def log_stop(signum, frame):
+        state["failed"] = True
+        where = "".join(traceback.format_stack(frame)).rstrip() if frame is not None else "(no Python frame)"
+        log.error("stopped by SIGTERM (signal %d): the job did not finish; its outputs are not written. It was at:\n%s",
+                  signum, where)
+        for handler in logging.getLogger().handlers:
+            handler.flush()
+        raise SystemExit(128 + signum)  # unwinds the writes in progress (their temporaries go)
+
     sys.excepthook = log_failure
     atexit.register(log_end)
+    signal.signal(signal.SIGTERM, log_stop)
     return log

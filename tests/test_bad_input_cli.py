@@ -166,3 +166,74 @@ def test_predict_melt_from_a_bad_config_is_named(tmp_path, text, words, capsys):
     path.write_text(text)
     assert exit_code(["predict", "--G", "40", "--omega2", "1000", "--melt", "PDMS", "--config", str(path)]) == 2
     assert words in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ the library refuses what the CLI refuses
+
+
+def _library_refusal(call) -> str:
+    with pytest.raises(ValueError) as info:
+        call()
+    return str(info.value)
+
+
+def _fit_hairs_call(**options):
+    import numpy as np
+
+    from rtgel.fits import fit_pattern
+
+    y = np.linspace(1.0, 3.0, 40)  # hairs h/l_c; the values are refused before any fit
+    return lambda: fit_pattern(y, options.pop("beta", 0.6), 1e-3, 9.8, 1000.0, **options)
+
+
+def _fit_drops_call(level):
+    from rtgel import calibration
+
+    drops = calibration.read_drops(DROPS, lc_m=1.5e-3)
+    fem = calibration.FemSurface.from_file(ROOT / "tests" / "data" / "calibration" / "lambda_alpha_default.nc")
+    return lambda: calibration.fit_drops(drops, fem, 1.5e-3, 1000.0, 9.8, level=level)
+
+
+def _read_drops_call(rel_err):
+    from rtgel import calibration
+
+    return lambda: calibration.read_drops(DROPS, lc_m=1.5e-3, rel_err=rel_err)
+
+
+# (CLI option, its argparse type's name in rtgel.cli.options, the library call, its argument's name,
+# values the option refuses)
+REFUSED = ["0.0", "1.0", "2.0", "-0.3", "nan", "inf"]
+LIBRARY_RANGES = [
+    ("--level", "level", lambda v: _fit_hairs_call(level=v), "level", REFUSED + ["1e-08", "0.49"]),
+    ("--beta", "beta_exponent", lambda v: _fit_hairs_call(beta=v), "beta", REFUSED),
+    ("--level", "level", _fit_drops_call, "level", REFUSED + ["1e-08", "0.49"]),
+    ("--rel-err", "relative_error", _read_drops_call, "rel_err", REFUSED + ["1e-08"]),
+]
+
+
+@pytest.mark.parametrize("option, type_name, call, name, text",
+                         [(o, t, c, n, v) for o, t, c, n, values in LIBRARY_RANGES for v in values],
+                         ids=[f"{n}-{i}-{v}" for i, (_, _, _, n, values) in enumerate(LIBRARY_RANGES) for v in values])
+def test_the_library_refuses_what_the_cli_refuses_in_its_words(option, type_name, call, name, text):
+    """Checked against the command line's own refusal (rtgel.ranges, one definition for both): every
+    value its argparse type refuses, the library refuses too, with the same sentence after the name."""
+    import argparse
+
+    from rtgel.cli import options
+
+    with pytest.raises(argparse.ArgumentTypeError) as refused:
+        getattr(options, type_name)(text)
+    cli = str(refused.value)
+    message = _library_refusal(call(float(text)))
+    assert message.endswith(f"{name} {cli}"), (message, cli)
+
+
+def test_the_library_accepts_the_ends_the_cli_accepts():
+    """The closed end of each range passes both (a level of 0.5, the smallest relative error), so the
+    check refuses no more than the CLI does."""
+    from rtgel.cli import options
+    from rtgel.ranges import LEVEL, RELATIVE_ERROR
+
+    assert options.level("0.5") == LEVEL.require(0.5, "level") == 0.5  # parsed text, no arithmetic: exact
+    assert options.relative_error("1e-06") == RELATIVE_ERROR.require(1e-6, "rel_err") == 1e-6
+    _read_drops_call(1e-6)()

@@ -60,6 +60,40 @@ def test_a_good_jobs_log_says_what_it_wrote(tmp_path):
     assert re.search(rf"done: {re.escape(str(output))}; [0-9.]+ s CPU, peak memory \d+ MB", log), log
 
 
+SLOW_JOB = textwrap.dedent("""\
+    import sys, time, types
+    from rtgel.datasets import atomic_path
+    from rtgel.joblog import job_log
+
+    log, output = sys.argv[1:]
+    snakemake = types.SimpleNamespace(rule="slow", log=[log], output=[output], params=None,
+                                      wildcards=types.SimpleNamespace(items=lambda: {}.items()))
+    job_log(snakemake)
+    with atomic_path(output) as tmp:
+        open(tmp, "w").write("half")
+        print("writing", flush=True)
+        time.sleep(60)
+    """)
+
+
+def test_a_job_stopped_by_sigterm_says_so_in_its_log(tmp_path):
+    """Checked against the process and the folder, not the log alone: the job exits with the
+    conventional 128 + 15, its log says it was stopped and where (no "done:"), and its unfinished
+    write leaves neither output nor temporary. (SIGKILL cannot be caught: docs/design.md#job-logs.)"""
+    log, output, script = tmp_path / "slow.log", tmp_path / "out.txt", tmp_path / "slow.py"
+    script.write_text(SLOW_JOB)
+    proc = subprocess.Popen([sys.executable, str(script), str(log), str(output)], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline() == "writing\n", proc.stderr.read()
+    proc.send_signal(signal.SIGTERM)
+    proc.communicate(timeout=30)
+    text = log.read_text()
+    assert proc.returncode == 128 + signal.SIGTERM, text
+    assert text.startswith("rule slow\n") and "stopped by SIGTERM (signal 15): the job did not finish" in text
+    assert f'File "{script}", line' in text and "done:" not in text  # where it was
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["slow.log", "slow.py"]
+
+
 def test_every_rule_with_a_script_has_a_log_and_its_script_sets_it_up():
     """The class, not the sample: every `script:` rule of the workflow declares a log, and its script
     calls job_log(snakemake) before its work."""

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..measurements import MeasurementError, data_lines, read_heights
+from ..ranges import RELATIVE_ERROR
 
 #: Relative measurement error of h0 and h when the file gives no error columns: a height read off a side
 #: photograph to about 1 pixel in 30-100 (drops of 0.3-1 mm at ~10 um/pixel) is 1-3% of the value.
@@ -75,8 +76,9 @@ def read_drops(path, lc_m=None, rel_err=DEFAULT_REL_ERR) -> Drops:
     lc_m: the capillary length, needed for heights in a length unit. Errors (missing column, non-numeric or
     non-positive cell) are rtgel.measurements.MeasurementError naming the file and row.
     """
-    if not rel_err > 0:
-        raise MeasurementError(path, f"the relative error must be positive, got {rel_err}")
+    problem = RELATIVE_ERROR.problem(rel_err)
+    if problem is not None:
+        raise MeasurementError(path, f"the relative error rel_err {problem}")
     header, ids = _header_and_ids(path)
     h0, h = (read_heights(path, column=c, lc_m=lc_m) for c in height_columns(path, header))
     errs = []

@@ -24,6 +24,7 @@ from scipy import optimize
 from scipy import stats as sps
 
 from .. import model
+from ..ranges import LEVEL
 from .drops import Drops
 
 #: |standardised residual| above which a row is named as an outlier.
@@ -243,6 +244,7 @@ def fit_drops(drops: Drops, surface, lc_m, rho_kg_per_m3, g_eff_m_per_s2, level=
     g_eff_m_per_s2: one value, or one per row. Rows the surface cannot model are left out with a warning
     (and listed); with none left, a ValueError.
     """
+    LEVEL.require(level, "level")
     x, y = drops.h0, drops.h
     a = rho_kg_per_m3 * np.broadcast_to(np.asarray(g_eff_m_per_s2, float), x.shape) * lc_m
     keep, excluded = _left_out(drops, surface)

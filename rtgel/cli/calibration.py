@@ -22,7 +22,7 @@ import yaml
 
 from .. import calibration, model, params, stats
 from .fit import DEFAULTS, check_process
-from .options import (acceleration, alpha_tilde, capillary_length_mm, cut, density, height_mm, level, log_median, log_sd,
+from .options import (acceleration, beta_exponent, alpha_tilde, capillary_length_mm, cut, density, height_mm, level, log_median, log_sd,
                       modulus, number, radius, relative_error, speed, surface_tension)
 
 DEFAULT_FEM = "results/fem/lambda_alpha.nc"
@@ -75,7 +75,7 @@ def _register_predict(subparsers):
     t.add_argument("--target-median-h-mm", type=height_mm, default=None, help="find the Omega2 giving this median hair height (mm)")
     p.add_argument("--model", choices=("fem", "eq3"), default=None, help="model of the inverse design (default fem if its dataset exists)")
     p.add_argument("--fem", default=None, help=f"FEM family dataset (default {DEFAULT_FEM})")
-    p.add_argument("--beta", type=number(0, 1, high_open=True), default=model.PAPER_BETA, help="beta of Eq. 3")
+    p.add_argument("--beta", type=beta_exponent, default=model.PAPER_BETA, help="beta of Eq. 3")
     p.add_argument("--mu", type=log_median, default=stats.PAPER_MU, help="mu of the initial log-normal of h0/l_c (Fig. 4A)")
     p.add_argument("--sigma", type=log_sd, default=stats.PAPER_SIGMA, help="sigma of the initial log-normal")
     p.add_argument("--cut", type=cut, default=stats.DEFAULT_CUT, help="stability limit h0/l_c cutting the log-normal")

@@ -27,7 +27,7 @@ from .. import model, params, stats
 from ..estimates import outlier_text, outliers, require_estimate
 from ..fits import MODELS, PatternFit, fit_pattern, one_sided_note
 from ..measurements import MIN_FIT_HEIGHTS, read_heights
-from .options import (acceleration, capillary_length_mm, cut, density, level, log_median, log_sd, number, radius, speed,
+from .options import (acceleration, beta_exponent, capillary_length_mm, cut, density, level, log_median, log_sd, number, radius, speed,
                       surface_tension)
 
 # Paper defaults: VPS-8 on the R = 63.6 mm cylinder at Omega1 = 400 rpm (Materials and Methods, Fig. 4).
@@ -53,7 +53,7 @@ def register(subparsers):
     g.add_argument("--lc-mm", type=capillary_length_mm, default=None, help="capillary length l_c (mm), instead of rho, gamma, R, omega1")
     g.add_argument("--g-eff", type=acceleration, default=None, help="acceleration jump g_eff (m/s^2), instead of R, omega1, omega2")
     m = p.add_argument_group("model")
-    m.add_argument("--beta", type=number(0, 1, high_open=True), default=model.PAPER_BETA, help="beta of Eq. 2")
+    m.add_argument("--beta", type=beta_exponent, default=model.PAPER_BETA, help="beta of Eq. 2")
     m.add_argument("--drops", default=None, metavar="DROPS.csv",
                    help="initial-pattern drop heights (h0_over_lc or h0_mm): fit mu, sigma jointly with alpha~")
     m.add_argument("--drops-column", default=None, help="height column of --drops (default: h0_over_lc, h0_mm, ...)")

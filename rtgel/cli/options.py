@@ -14,44 +14,39 @@ an input folder, is refused before anything is written.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 from pathlib import Path
 
+from ..ranges import BETA, LEVEL, RELATIVE_ERROR, Range
 
-def number(low=None, high=None, *, low_open=True, high_open=False):
-    """An argparse type accepting a finite float in the interval from low to high (None: unbounded);
-    low_open / high_open exclude the end points (default: low excluded, high included)."""
 
-    def interval():
-        left = "-inf" if low is None else f"{low:g}"
-        right = "inf" if high is None else f"{high:g}"
-        return f"{'(' if low_open or low is None else '['}{left}, {right}{')' if high_open or high is None else ']'}"
+def range_type(allowed: Range):
+    """An argparse type accepting the finite floats of `allowed` (rtgel.ranges), refusing the others in
+    the words the library uses for the same value."""
 
     def parse(text):
         try:
             v = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-        if not math.isfinite(v):
-            raise argparse.ArgumentTypeError(f"must be a finite number, got {text}")
-        below = low is not None and (v <= low if low_open else v < low)
-        above = high is not None and (v >= high if high_open else v > high)
-        if below or above:
-            plain = (low == 0 and low_open and high is None) or (v <= 0 and low is not None and low > 0)
-            what = "a positive finite number" if plain else f"a number in {interval()}"
-            raise argparse.ArgumentTypeError(f"must be {what}, got {text}")
+        problem = allowed.problem(v, shown=text)
+        if problem is not None:
+            raise argparse.ArgumentTypeError(problem)
         return v
 
     return parse
 
 
-#: A confidence level in [0.5, 1): below one half an "interval" is narrower than the estimate's own
-#: uncertainty and its ends can leave the parameter's range (a negative alpha~ at 1e-8).
-level = number(0.5, 1, low_open=False, high_open=True)
-#: A relative measurement error (sd / value) in [1e-6, 1): at 1 and above a height could as well be zero or
-#: negative; below a millionth no height is measured and the weights 1/sd^2 overflow.
-relative_error = number(1e-6, 1, low_open=False, high_open=True)
+def number(low=None, high=None, *, low_open=True, high_open=False):
+    """An argparse type accepting a finite float in the interval from low to high (None: unbounded);
+    low_open / high_open exclude the end points (default: low excluded, high included)."""
+    return range_type(Range(low, high, low_open, high_open))
+
+
+#: The ranges of the values that enter a fit through the library too (rtgel.ranges: one definition).
+level = range_type(LEVEL)
+relative_error = range_type(RELATIVE_ERROR)
+beta_exponent = range_type(BETA)
 
 # Physical ranges: wide enough for any melt and spin coater, narrow enough that l_c, g_eff and G stay
 # finite numbers a fit can use (1e-308 or 1e308 under- or overflow on the way).

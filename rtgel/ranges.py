@@ -1,0 +1,63 @@
+"""The ranges that mean something for the values that enter a fit, defined once for the library and
+the command line (docs/design.md#errors).
+
+A `Range` says what it refuses in one sentence (``must be a number in [0.5, 1), got 1e-08``): the
+library raises it as a ValueError naming the argument (`Range.require`), the command line's argparse
+types (rtgel.cli.options) as a usage error naming the option, so a value refused by one is refused
+by the other in the same words. NaN passes every comparison, so finiteness is tested first.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Range:
+    """Finite numbers from low to high (None: unbounded); low_open / high_open exclude an end point."""
+
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = True
+    high_open: bool = False
+
+    def interval(self) -> str:
+        left = "-inf" if self.low is None else f"{self.low:g}"
+        right = "inf" if self.high is None else f"{self.high:g}"
+        opening = "(" if self.low_open or self.low is None else "["
+        closing = ")" if self.high_open or self.high is None else "]"
+        return f"{opening}{left}, {right}{closing}"
+
+    def problem(self, value, shown=None) -> str | None:
+        """Why `value` is refused (`shown`: how to quote it, e.g. as typed), or None."""
+        shown = value if shown is None else shown
+        if not math.isfinite(value):
+            return f"must be a finite number, got {shown}"
+        below = self.low is not None and (value <= self.low if self.low_open else value < self.low)
+        above = self.high is not None and (value >= self.high if self.high_open else value > self.high)
+        if not (below or above):
+            return None
+        plain = (self.low == 0 and self.low_open and self.high is None) or (value <= 0 and self.low is not None and self.low > 0)
+        return f"must be {'a positive finite number' if plain else f'a number in {self.interval()}'}, got {shown}"
+
+    def require(self, value, name: str):
+        """`value` as a float, or ValueError naming `name` with the problem."""
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} must be a number, got {value!r}") from None
+        problem = self.problem(number)
+        if problem is not None:
+            raise ValueError(f"{name} {problem}")
+        return number
+
+
+#: A confidence level in [0.5, 1): below one half an "interval" is narrower than the estimate's own
+#: uncertainty and its ends can leave the parameter's range (a negative alpha~ at 1e-8).
+LEVEL = Range(0.5, 1, low_open=False, high_open=True)
+#: A relative measurement error (sd / value) in [1e-6, 1): at 1 and above a height could as well be
+#: zero or negative; below a millionth no height is measured and the weights 1/sd^2 overflow.
+RELATIVE_ERROR = Range(1e-6, 1, low_open=False, high_open=True)
+#: beta of Eqs. 2-3 (the drop's stretch exponent), in (0, 1).
+BETA = Range(0, 1, high_open=True)
