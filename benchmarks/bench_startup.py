@@ -1,7 +1,7 @@
 """Start-up cost of the workflow: a no-op `snakemake figures` beside Snakemake's own (target <= 1.5 s).
 
 Run: python benchmarks/bench_startup.py [--workdir DIR] [--repeat N]. Prints, as the median and best
-of N runs, the wall and CPU seconds (user + system of the child process) of
+of N interleaved runs, the wall and CPU seconds (user + system of the child process) of
 
 - a no-op `snakemake figures` of this workflow in DIR (a finished run of the tests' tiny config: made
   there first when DIR has none, which takes a few minutes; default .bench_startup/);
@@ -26,14 +26,23 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_S = 1.5
+#: Snakemake's own one-rule no-op on the idle machine the target was set on (wall s): the ratio the
+#: target stands for on a loaded or another machine is TARGET_S / TARGET_OWN_S.
+TARGET_OWN_S = 1.34
 TRIVIAL_SNAKEFILE = 'rule all:\n    input: "done.txt"\n\n\nrule done:\n    output: "done.txt"\n    shell: "touch {output}"\n'
+
+
+#: The children's environment: as a user's shell has it, without PYTHONDONTWRITEBYTECODE (set on some
+#: development machines), which would make every start-up compile rtgel's modules again (no
+#: __pycache__ for an editable install) and measure that rather than the start-up.
+CHILD_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
 def child_run(cmd, cwd):
     """(wall s, CPU s) of one child process (its user + system time from the OS)."""
     before = os.times()
     t = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=CHILD_ENV)
     wall = time.perf_counter() - t
     after = os.times()
     if proc.returncode != 0:
@@ -57,8 +66,10 @@ def tiny_run(workdir: Path):
     cfg = workdir / "config.yaml"
     if not cfg.exists():
         cfg.write_text(yaml.safe_dump(tiny_config(), sort_keys=False))
-    args = ["figures", "-s", str(ROOT / "Snakefile"), "--configfile", str(cfg)]  # the target first: --configfile takes a list
-    dry = subprocess.run(snakemake_cmd(workdir, *args, "-n"), capture_output=True, text=True)
+    # no --configfile: the Snakefile's `configfile: "config.yaml"` reads the working folder's, once, as a
+    # user's run reads theirs (--configfile would have Snakemake read and merge it a second time)
+    args = ["figures", "-s", str(ROOT / "Snakefile")]
+    dry = subprocess.run(snakemake_cmd(workdir, *args, "-n"), capture_output=True, text=True, env=CHILD_ENV)  # also compiles rtgel once
     if "Nothing to be done" not in dry.stdout + dry.stderr:
         print(f"making the tiny run in {workdir} (a few minutes)...", flush=True)
         run = subprocess.run(snakemake_cmd(workdir, *args), capture_output=True, text=True)
@@ -67,28 +78,38 @@ def tiny_run(workdir: Path):
     return args
 
 
-def parse_parts(config_path: Path, colour_memo: Path):
+def parse_parts(config_path: Path, memo_dir: Path):
     """CPU seconds of what the Snakefile does before Snakemake builds the DAG, in this process (numpy
-    and pandas imported first: Snakemake imports them itself)."""
+    and pandas imported first: Snakemake imports them itself). The schema check is timed twice: in
+    full (a new config, or the first start-up) and as a no-op run takes it, from its memo."""
+    import copy
+
     import numpy  # noqa: F401
     import pandas  # noqa: F401
     import yaml
 
     parts = {}
     t = time.process_time()
-    import rtgel.archive  # noqa: F401  (what workflow/rules/common.smk imports)
-    import rtgel.config
+    import rtgel.config  # (what the Snakefile and workflow/rules/common.smk import)
     import rtgel.config_values
     import rtgel.runs  # noqa: F401
 
     parts["import rtgel modules"] = time.process_time() - t
-    cfg = yaml.safe_load(config_path.read_text())
+    raw = yaml.safe_load(config_path.read_text())
+    cfg, remembered = copy.deepcopy(raw), copy.deepcopy(raw)
+    schema_memo = memo_dir / "bench-schema.json"
+    schema_memo.unlink(missing_ok=True)
     for name, step in [("config file re-read", lambda: rtgel.config_values.check_config_files([config_path])),
-                       ("schema checks + defaults", lambda: rtgel.config_values.apply_schema(cfg)),
-                       ("cross-checks and job sizes", lambda: rtgel.config.check_config(cfg, colour_memo=colour_memo))]:
+                       ("schema checks + defaults, in full (imports jsonschema)",
+                        lambda: rtgel.config_values.apply_schema(cfg, memo=schema_memo)),
+                       ("schema checks + defaults, remembered (a no-op run)",
+                        lambda: rtgel.config_values.apply_schema(remembered, memo=schema_memo)),
+                       ("cross-checks and job sizes", lambda: rtgel.config.check_config(
+                           remembered, colour_memo=memo_dir / "rtgel-colours.json", schema_memo=schema_memo))]:
         t = time.process_time()
         step()
         parts[name] = time.process_time() - t
+    schema_memo.unlink(missing_ok=True)
     return parts
 
 
@@ -108,16 +129,21 @@ def main():
     with tempfile.TemporaryDirectory() as trivial:
         Path(trivial, "Snakefile").write_text(TRIVIAL_SNAKEFILE)
         own_args = ["-s", str(Path(trivial, "Snakefile"))]
-        subprocess.run(snakemake_cmd(trivial, *own_args), check=True, capture_output=True)
-        own = [child_run(snakemake_cmd(trivial, *own_args), trivial) for _ in range(opts.repeat)]
-    ours = [child_run(snakemake_cmd(opts.workdir, *args), ROOT) for _ in range(opts.repeat)]
+        subprocess.run(snakemake_cmd(trivial, *own_args), check=True, capture_output=True, env=CHILD_ENV)
+        own, ours = [], []
+        for _ in range(opts.repeat):  # interleaved, so that a change of the machine's load hits both
+            own.append(child_run(snakemake_cmd(trivial, *own_args), trivial))
+            ours.append(child_run(snakemake_cmd(opts.workdir, *args), ROOT))
     print(f"{opts.repeat} runs each (load average {os.getloadavg()[0]:.1f}):")
+    if "PYTHONDONTWRITEBYTECODE" in os.environ:
+        print("  (PYTHONDONTWRITEBYTECODE is set here; the runs leave it out, as a user's shell does)")
     own_wall, own_cpu = summary("Snakemake's own (one-rule Snakefile, no-op)", own)
     wall, cpu = summary("no-op `snakemake figures`", ours)
-    print(f"  ratio to Snakemake's own: wall {wall / own_wall:.2f}, CPU {cpu / own_cpu:.2f}; target <= {TARGET_S} s wall "
-          f"on an idle machine: {'met' if wall <= TARGET_S else 'not met here'}")
+    print(f"  target <= {TARGET_S} s wall on an idle machine: {wall:.2f} s here, {'met' if wall <= TARGET_S else 'not met here'}")
+    print(f"  ratio to Snakemake's own: wall {wall / own_wall:.2f}, CPU {cpu / own_cpu:.2f}; the target's ratio on the "
+          f"machine it was set on (Snakemake's own no-op {TARGET_OWN_S} s): <= {TARGET_S / TARGET_OWN_S:.2f}")
     print("parse-time parts of the Snakefile (CPU s, one process):")
-    for name, seconds in parse_parts(opts.workdir / "config.yaml", opts.workdir / ".snakemake/rtgel-colours.json").items():
+    for name, seconds in parse_parts(opts.workdir / "config.yaml", opts.workdir / ".snakemake").items():
         print(f"  {name}: {seconds:.3f}")
 
 

@@ -7,8 +7,8 @@ logging and warnings to its log, writes there the data files the job read with t
 (its params entry ``data``, rtgel.runs.file_checksums) and, when the process ends, either the
 traceback of the exception that ended it or a closing line with the outputs and the CPU time.
 
-A job stopped by SIGTERM (Snakemake passes it on to its jobs when it is stopped so; a cluster's
-scheduler sends it at a time limit) writes so in its log, with where it was, and exits with the
+A job stopped by SIGTERM (sent to the run's whole process group: `kill -- -PGID`, `timeout`, a
+cluster's scheduler at a time limit) writes so in its log, with where it was, and exits with the
 conventional code 128 + 15 = 143 through SystemExit, so that its unfinished writes remove their
 temporaries (rtgel.datasets.atomic_path). Python runs the handler between bytecodes: a job inside a
 long call of compiled code (an NGSolve solve) stops when that call returns. SIGKILL cannot be

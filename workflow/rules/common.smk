@@ -1,7 +1,6 @@
 # Paths, config cross-checks and the input/param functions shared by the rules.
 # The config's logic (cross-checks, process parameters, data sets) is tested Python in rtgel.config.
 
-from rtgel.archive import is_dataset_path
 from rtgel.runs import file_checksums
 from rtgel.config import (
     check_config,
@@ -196,6 +195,8 @@ def dataset_targets():
     here. Figures and their plotted data, logs, archives and reports are left out
     (rtgel.archive.EXCLUDED_DIRS).
     """
+    from rtgel.archive import is_dataset_path  # here, not at every start-up: only the archive asks
+
     rules_ = list(workflow.rules)
     wanted = set()
     for r in rules_:
