@@ -277,3 +277,28 @@ def test_bad_eq3_bias_and_hair_model_settings_are_refused_naming_the_key(path, v
     """The Eq. 3 study's grid and draws, and the synthetic hair model, stop at start-up, not in the job."""
     msg = refusal(edited(path, value))
     assert named(msg, path) and all(w in msg for w in words), msg
+
+
+def _schema_range(node):
+    """The rtgel.ranges.Range a schema node's numeric keywords give."""
+    from rtgel.ranges import Range
+
+    low_open = "exclusiveMinimum" in node
+    high_open = "exclusiveMaximum" in node
+    return Range(node.get("exclusiveMinimum", node.get("minimum")), node.get("exclusiveMaximum", node.get("maximum")),
+                 low_open=low_open, high_open=high_open)
+
+
+def test_the_config_ranges_of_fit_values_are_the_librarys():
+    """Checked against rtgel.ranges, which the library and the CLI use: a value the config schema lets
+    through for a fit (fit.ci_level, a stretched-drop set's rel_err, the betas) is one the library
+    accepts, so none fails in a job after passing the start-up."""
+    from rtgel.ranges import BETA, LEVEL, RELATIVE_ERROR
+
+    schema = yaml.safe_load(SCHEMA.read_text())
+    fraction = schema["$defs"]["fraction"]
+    fit = schema["properties"]["fit"]["properties"]
+    measurement = schema["properties"]["measurements"]["items"]["properties"]
+    assert _schema_range(fit["ci_level"]) == LEVEL
+    assert _schema_range(measurement["rel_err"]) == RELATIVE_ERROR
+    assert fit["beta_value"]["$ref"] == "#/$defs/fraction" and _schema_range(fraction) == BETA

@@ -272,7 +272,7 @@ def test_a_measurement_file_too_large_is_refused_unread(tmp_path):
     (lambda c: c["fit"].update(alpha_tilde_bounds=[1e-308, 60.0]), ["fit.alpha_tilde_bounds[0]", "1e-06"]),
     (lambda c: c["fit"].update(alpha_tilde_bounds=[0.001, 1e300]), ["fit.alpha_tilde_bounds[1]", "1000"]),
     (lambda c: c["measurements"].append({"name": "d", "path": "x.csv", "kind": "stretched_drops",
-                                         "experiment": "fig2_pdms", "rel_err": 2.0}), ["measurements[0].rel_err", "(0, 1)"]),
+                                         "experiment": "fig2_pdms", "rel_err": 2.0}), ["measurements[0].rel_err", "[1e-6, 1)"]),
     (lambda c: c["fit"].update(beta_value=1.0), ["fit.beta_value", "(0, 1)"]),
     (lambda c: c["synthetic"].update(beta=1.0), ["synthetic.beta", "(0, 1)"]),
 ])

@@ -184,8 +184,10 @@ properties:
         unit: {type: string, description: "lc (h/l_c), m, mm or um"}
         initial: {type: string, description: drop set for mu, sigma (default fit.initial)}
         rel_err:
-          $ref: "#/$defs/fraction"
-          description: "stretched_drops: sd of h0 and h relative to the value where the file has no error columns (default rtgel.calibration.DEFAULT_REL_ERR = 0.03)"
+          type: number
+          minimum: 1.0e-6
+          exclusiveMaximum: 1
+          description: "stretched_drops: sd of h0 and h relative to the value where the file has no error columns, in [1e-6, 1) as rtgel.ranges.RELATIVE_ERROR (default rtgel.calibration.DEFAULT_REL_ERR = 0.03)"
 
   fem:
     type: object
