@@ -215,9 +215,9 @@ plotting:
     n_curves: 25
     h_over_lc_max: 6.0
     n_curve_points: 300
-  fem_vs_model:                   # Eq. 3 against the FEM surface for one hair set (the FEM surface reaches the
-                                  # alpha of Figs. 4B and 4C, with fem.adapt; 4D needs it beyond its valid points)
-    dataset: synthetic_fig4b_vps8
+  fem_vs_model:                   # Eq. 3 against the FEM surface, one panel per hair set (a set the FEM surface
+                                  # does not reach says so in its panel, in the fit's words)
+    datasets: [synthetic_fig4b_vps8, synthetic_fig4c_vps8, synthetic_fig4d_vps8]   # Figs. 4B, 4C, 4D
     bins: 30
   drop_to_hair:                   # Fig. 1A
     scale_bar_mm: 1.0

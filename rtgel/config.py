@@ -89,6 +89,12 @@ def hair_sets(cfg) -> list[str]:
     return [f"{SYNTHETIC_PREFIX}{p}" for p in cfg["synthetic"]["patterns"]] + list(user_measurements(cfg, "hairs"))
 
 
+def fem_vs_model_sets(cfg) -> list[str]:
+    """The hair sets figure fem_vs_model draws, one panel each, in their order (config
+    plotting.fem_vs_model.datasets; checked by _check_figures)."""
+    return list(cfg["plotting"].get("fem_vs_model", {}).get("datasets", []))
+
+
 def stretched_drop_sets(cfg) -> list[str]:
     """The declared stretched-drop files (Fig. 2C: drops before and after each speed step), fitted for G."""
     return list(user_measurements(cfg, STRETCHED_KIND))
@@ -332,11 +338,15 @@ def _check_figures(cfg):
     """The experiments, hair sets and drops the figures name exist; the speed steps are speed-ups."""
     figs, hairs = cfg["figures"], hair_sets(cfg)
     _experiment_of(cfg, "figures.drop_to_hair.experiment", figs["drop_to_hair"]["experiment"], need_omega2=True)
-    sources = {"figures.drop_to_hair.G_from": figs["drop_to_hair"]["G_from"],
-               "plotting.fem_vs_model.dataset": cfg["plotting"].get("fem_vs_model", {}).get("dataset")}
+    sources = {"figures.drop_to_hair.G_from": figs["drop_to_hair"]["G_from"]}
+    # the schema refuses an empty list and a repeated set
+    sources.update({f"plotting.fem_vs_model.datasets[{k}]": name for k, name in enumerate(fem_vs_model_sets(cfg))})
     for key, name in sources.items():
-        if name is not None and name not in hairs:
+        if name not in hairs:
             raise ValueError(f"config: {key} = {name!r} is not a hair set: {hairs}")
+    if cfg["fit"]["use_fem"] and not fem_vs_model_sets(cfg):
+        raise ValueError("config: plotting.fem_vs_model.datasets is not set: list the hair sets the figure fem_vs_model "
+                         f"draws with fit.use_fem true, one panel each, from {hairs}")
     if figs["drop_to_hair"]["G_fit"] == "fem" and not cfg["fit"]["use_fem"]:
         raise ValueError("config: figures.drop_to_hair.G_fit is fem but fit.use_fem is false (no FEM fit of G)")
     st = figs["stretching"]

@@ -122,7 +122,7 @@ def test_reversed_pair_is_refused(path, value):
     (("figures", "drop_to_hair", "experiment"), "fig2_pdms", ["figures.drop_to_hair.experiment", "omega2_rpm"]),
     (("figures", "stretching", "experiment"), "nope", ["figures.stretching.experiment", "'nope'"]),
     (("figures", "drop_to_hair", "G_from"), "nope", ["figures.drop_to_hair.G_from", "hair set"]),
-    (("plotting", "fem_vs_model", "dataset"), "nope", ["plotting.fem_vs_model.dataset", "hair set"]),
+    (("plotting", "fem_vs_model", "datasets"), ["synthetic_fig4b_vps8", "nope"], ["plotting.fem_vs_model.datasets[1]", "'nope'", "hair set"]),
     (("fit", "initial"), "nope", ["fit.initial", "drop set"]),
     (("plotting", "stretching", "shown_h0_over_lc"), 5.0, ["plotting.stretching.shown_h0_over_lc", "figures.stretching.h0_over_lc"]),
     (("figures", "stretching", "omega_steps_rpm"), [300.0, 600.0], ["omega_steps_rpm", "omega1_rpm"]),
@@ -277,3 +277,35 @@ def test_bad_eq3_bias_and_hair_model_settings_are_refused_naming_the_key(path, v
     """The Eq. 3 study's grid and draws, and the synthetic hair model, stop at start-up, not in the job."""
     msg = refusal(edited(path, value))
     assert named(msg, path) and all(w in msg for w in words), msg
+
+
+@pytest.mark.parametrize("value, words", [
+    ([], ["should be non-empty"]),
+    (["synthetic_fig4c_vps8", "synthetic_fig4c_vps8"], ["non-unique"]),
+    (["synthetic_fig4b_vps8", "synthetic_fig4z_vps8"], ["datasets[1] = 'synthetic_fig4z_vps8' is not a hair set"]),
+    ("synthetic_fig4b_vps8", ["is not of type 'array'"]),
+    (None, ["plotting.fem_vs_model.datasets is not set", "fit.use_fem"]),
+])
+def test_bad_fem_vs_model_datasets_are_refused_naming_the_key(value, words):
+    """The hair sets of figure fem_vs_model (one panel each) stop at start-up, not as a missing input of the rule:
+    an empty list (no panel), a set twice (two panels of one set), a name that is no hair set, a single name
+    instead of a list, and no list at all while the figure is made (fit.use_fem true)."""
+    cfg = tiny_config()
+    if value is None:
+        del cfg["plotting"]["fem_vs_model"]["datasets"]
+    else:
+        cfg["plotting"]["fem_vs_model"]["datasets"] = value
+    msg = refusal(cfg)
+    assert "plotting.fem_vs_model.datasets" in msg and all(w in msg for w in words), msg
+
+
+def test_fem_vs_model_datasets_may_be_unset_without_the_fem():
+    """Without fit.use_fem the figure is not made, so its hair sets need not be named; any one hair set is a panel."""
+    cfg = tiny_config()
+    cfg["fit"].update(use_fem=False, beta_source="shapes")
+    cfg["figures"]["drop_to_hair"]["G_fit"] = "eq3"
+    del cfg["plotting"]["fem_vs_model"]["datasets"]
+    start_up(cfg)
+    cfg = tiny_config()
+    cfg["plotting"]["fem_vs_model"]["datasets"] = ["synthetic_fig4d_vps8"]
+    start_up(cfg)

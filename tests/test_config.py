@@ -128,6 +128,22 @@ def test_duplicate_measurement_names_are_named(tmp_path):
         check_config(cfg)
 
 
+def test_fem_vs_model_draws_the_listed_hair_sets_and_a_declared_hair_file(tmp_path):
+    """The figure's panels are the listed sets in their order; a declared hair file is a hair set it may
+    draw, and the first set not among the hair sets is named by its index."""
+    from rtgel.config import check_config, fem_vs_model_sets
+
+    cfg = _config()
+    assert fem_vs_model_sets(cfg) == [f"synthetic_{p}" for p in ("fig4b_vps8", "fig4c_vps8", "fig4d_vps8")]
+    cfg["measurements"] = [_hairs(tmp_path)]
+    cfg["plotting"]["fem_vs_model"]["datasets"] = ["mine", "synthetic_fig4d_vps8"]
+    check_config(cfg)
+    assert fem_vs_model_sets(cfg) == ["mine", "synthetic_fig4d_vps8"]
+    cfg["measurements"] = []
+    with pytest.raises(ValueError, match=r"plotting\.fem_vs_model\.datasets\[0\] = 'mine' is not a hair set"):
+        check_config(cfg)
+
+
 def test_bad_measurement_file_is_named_with_its_row(tmp_path):
     from rtgel.config import check_config
     from rtgel.measurements import MeasurementError

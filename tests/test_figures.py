@@ -31,7 +31,7 @@ WIDTH_COLUMNS = {
     "stretching": 2.0,
     "hairs": 2.0 / 1.3,
     "evolution": 1.0,
-    "fem_vs_model": 1.0,
+    "fem_vs_model": 2.0,
     "eq3_bias": 1.0,
 }
 
@@ -165,13 +165,50 @@ def test_fig2c_heights_are_the_fem_stretch_at_each_speed(rendered):
     assert list(b.omega_rpm) == fcfg["omega_steps_rpm"] and np.all(np.diff(b.max_two_w_over_G) > 0)
 
 
-def test_fem_vs_model_curves_are_the_two_fits(rendered):
+def test_fem_vs_model_has_a_panel_per_listed_set_with_its_two_fits(rendered):
+    """Reference: each listed set's G dataset: the histogram recomputed from its stored heights, and the two
+    fitted densities it stores; the table's rows name their set, in the order listed (Figs. 4B, 4C, 4D)."""
     tmp, cfg = rendered
     fig = pd.read_csv(tmp / "results/figures/fem_vs_model.csv")
-    ds = read_dataset(tmp / f"results/fits/G_{cfg['plotting']['fem_vs_model']['dataset']}.nc")
-    for key in ("eq3", "fem"):
-        t = fig[fig.curve == f"model_{key}"]
-        assert np.allclose(t.pdf_of_h_over_lc, ds[f"pdf_{key}"], equal_nan=True)
+    names = cfg["plotting"]["fem_vs_model"]["datasets"]
+    assert names == [f"synthetic_{p}" for p in cfg["synthetic"]["patterns"]]
+    assert list(dict.fromkeys(fig.dataset)) == names
+    for name in names:
+        ds = read_dataset(tmp / f"results/fits/G_{name}.nc")
+        t = fig[fig.dataset == name]
+        y = ds.h_over_lc.values
+        dens, _ = np.histogram(y, bins=np.linspace(0, 1.02 * y.max(), cfg["plotting"]["fem_vs_model"]["bins"] + 1), density=True)
+        assert np.allclose(t[t.curve == "histogram"].pdf_of_h_over_lc, dens), name  # 8 digits in the CSV
+        for key in ("eq3", "fem"):
+            m = t[t.curve == f"model_{key}"]
+            assert np.allclose(m.h_over_lc, ds.y_over_lc) and np.allclose(m.pdf_of_h_over_lc, ds[f"pdf_{key}"], equal_nan=True), (name, key)
+
+
+def test_fem_vs_model_panels_say_why_a_set_has_no_fem_fit(rendered, tmp_path):
+    """figure_data recomputed from the listed G datasets gives the CSV the rule wrote, byte for byte, and its plot
+    quotes, under each panel whose FEM-surface fit has no estimate, the reason the dataset stores beside that NaN
+    (rtgel.fits), as the set's rows of summary.csv word it. On the tiny run's surface (alpha <= 2, alpha~ <= ~0.9) no pattern
+    of Figs. 4B-D is reached, so every panel has one."""
+    from rtgel.plotting import fem_vs_model
+    from rtgel.plotting.common import write_table
+
+    tmp, cfg = rendered
+    plotting = {**{k: v for k, v in cfg["plotting"].items() if not isinstance(v, dict)}, **cfg["plotting"]["fem_vs_model"]}
+    sets = [read_dataset(tmp / f"results/fits/G_{name}.nc") for name in plotting["datasets"]]
+    data = fem_vs_model.figure_data(sets, plotting)
+    write_table(data.table, tmp_path / "fem_vs_model.csv")
+    assert (tmp_path / "fem_vs_model.csv").read_bytes() == (tmp / "results/figures/fem_vs_model.csv").read_bytes()
+    fig = fem_vs_model.plot(data, plotting)
+    notes = [" ".join(t.get_text().split()) for ax in fig.axes if not ax.axison for t in ax.texts]
+    assert len(notes) == len(sets)
+    for ds, note in zip(sets, notes):
+        assert not np.isfinite(float(ds.alpha_tilde_fem)), ds.attrs["dataset"]
+        reason = ds.alpha_tilde_fem.attrs["missing_reason"]
+        assert reason.startswith("no FEM-surface fit:")
+        assert " ".join(reason.split()) in note, note
+        table = pd.read_csv(tmp / f"results/fits/G_{ds.attrs['dataset']}.csv")  # the set's rows of summary.csv
+        rows = table[(table.fit == "fem") & (table.quantity == "alpha_tilde")]
+        assert list(rows.note[rows.model == ds.attrs["model"]]) == [f"no result: {reason}"]
 
 
 def test_eq3_bias_figure_draws_the_study_and_the_study_ends_with_the_surface(rendered):

@@ -165,6 +165,79 @@ def test_hairs_evolution_and_fem_vs_model_from_fits(fit_sets):
     assert float(first["alpha_tilde"].iloc[0]) == 0.0  # exact by construction: linspace starts at its start, 0
     assert np.allclose(first["pdf_of_h_over_lc"], ln.pdf(first["h_over_lc"]), rtol=1e-6, atol=1e-12)
     style.plt.close(evolution.plot(data, plotting_of("evolution")))
-    data = fem_vs_model.figure_data(hair_ds, plotting_of("fem_vs_model"))
+    data = fem_vs_model.figure_data([hair_ds], plotting_of("fem_vs_model"))
     assert len(data.table) > 0
     style.plt.close(fem_vs_model.plot(data, plotting_of("fem_vs_model")))
+
+
+@pytest.fixture(scope="module")
+def beyond_surface(fem, fit_sets):
+    """The hair pattern of fit_sets fitted again without continuing the FEM surface past its valid points
+    (fem_extrapolate none): its drops need the surface beyond alpha = 2, so the FEM-surface fit has no estimate."""
+    _, _, hair_ds = fit_sets
+    exp = experiment_params(CFG, "fig1_vps8")
+    lc, g, rho = fits.process_numbers(exp)
+    cut = float(hair_ds.attrs["cut_h0_over_lc"])
+    fit = fits.fit_pattern(hair_ds["h_over_lc"].values, 0.29, lc, g, rho, mu=float(hair_ds.attrs["mu"]), sigma=float(hair_ds.attrs["sigma"]),
+                           cut=cut, fem=fem, fem_extrapolate="none")
+    ds, _ = fits.pattern_tables("test_beyond", fit, "beta 0.29")
+    return ds
+
+
+def _words(text):
+    return " ".join(text.split())
+
+
+def test_fem_vs_model_draws_one_panel_per_set_and_says_why_a_fit_is_missing(fit_sets, beyond_surface):
+    """Reference: the fit datasets (their densities and numbers, and the reason rtgel.fits stores beside a NaN
+    fit). One histogram per set, in the order given, each with the set's table rows; the set whose FEM-surface
+    fit has no estimate draws no FEM line and quotes the dataset's reason whole, the other its alpha~ and G."""
+    _, _, fitted = fit_sets
+    plotting = plotting_of("fem_vs_model")
+    sets = [fitted, beyond_surface]
+    reason = beyond_surface["alpha_tilde_fem"].attrs["missing_reason"]
+    assert np.isfinite(float(fitted["alpha_tilde_fem"])) and not np.isfinite(float(beyond_surface["alpha_tilde_fem"]))
+    assert reason.startswith("no FEM-surface fit: the pattern needs the FEM surface beyond its valid points")
+    data = fem_vs_model.figure_data(sets, plotting)
+    assert list(dict.fromkeys(data.table.dataset)) == ["test_hairs", "test_beyond"]
+    for ds in sets:
+        t = data.table[data.table.dataset == ds.attrs["dataset"]]
+        assert set(t.curve) == {"histogram", "lognormal", "model_eq3", "model_fem"}
+        for key in ("eq3", "fem"):
+            assert np.array_equal(t[t.curve == f"model_{key}"].pdf_of_h_over_lc, ds[f"pdf_{key}"].values, equal_nan=True)
+    fits_drawn = [p["fits"]["fem"] for p in data.drawn["panels"]]
+    # the stored numbers, copied (no arithmetic): exact
+    assert fits_drawn[0]["alpha_tilde"][0] == float(fitted["alpha_tilde_fem"]) and fits_drawn[0]["G"] == float(fitted["G_fem"])
+    assert fits_drawn[1] == {"reason": reason}
+    fig = fem_vs_model.plot(data, plotting)
+    panels = [ax for ax in fig.axes if ax.get_visible() and ax.axison]
+    assert [ax.get_title(loc="right") for ax in panels] == ["test_hairs", "test_beyond"]
+    fem_lines = [[ln for ln in ax.get_lines() if ln.get_label() == "Eq. 4 with FEM surface"] for ax in panels]
+    assert [len(x) for x in fem_lines] == [1, 0]
+    notes = [_words(t.get_text()) for ax in fig.axes if not ax.axison for t in ax.texts]
+    assert _words(reason) in notes[1] and _words(reason) not in notes[0]
+    assert f"{float(fitted['alpha_tilde_fem']):.2f}" in notes[0] and "AIC (FEM" in notes[0]
+    style.plt.close(fig)
+    # the missing AIC comparison gives the same why as the fit it lacks: said once; a why of its own is quoted
+    why = _words(reason.split(": ", 1)[1])
+    aic_reason = beyond_surface["delta_aic_fem_minus_eq3"].attrs["missing_reason"]
+    assert data.drawn["panels"][1]["delta_aic"] == aic_reason and why in _words(aic_reason)
+    assert notes[1].count(why) == 1
+    other = beyond_surface.copy(deep=True)
+    other["delta_aic_fem_minus_eq3"].attrs["missing_reason"] = "no comparison: a reason of its own"
+    lines = fem_vs_model.annotation(fem_vs_model.figure_data([other], plotting).drawn["panels"][0], 40)
+    assert _words(" ".join(lines)).count(why) == 1 and "AIC difference: no comparison: a reason of its own" in _words(" ".join(lines))
+
+
+def test_fem_vs_model_makes_a_grid_past_three_sets_and_refuses_none(fit_sets, beyond_surface):
+    """Four sets: two rows of three panels, the fourth set alone in the second row (the rest hidden); no set: refused."""
+    _, _, fitted = fit_sets
+    sets = [ds.assign_attrs(dataset=f"set_{k}") for k, ds in enumerate([fitted, beyond_surface, fitted, beyond_surface])]
+    data = fem_vs_model.figure_data(sets, plotting_of("fem_vs_model"))
+    fig = fem_vs_model.plot(data, plotting_of("fem_vs_model"))
+    shown = [ax for ax in fig.axes if ax.get_visible() and ax.axison]
+    assert [ax.get_title(loc="right") for ax in shown] == [f"set_{k}" for k in range(4)]
+    assert len({round(ax.get_position().y0, 6) for ax in shown}) == 2 and len(fig.axes) == 12
+    style.plt.close(fig)
+    with pytest.raises(ValueError, match="plotting.fem_vs_model.datasets"):
+        fem_vs_model.figure_data([], plotting_of("fem_vs_model"))

@@ -117,7 +117,7 @@ rule figure_evolution:
 
 rule figure_fem_vs_model:
     input:
-        fit=f"{FITS}/G_{config['plotting']['fem_vs_model']['dataset']}.nc",
+        fits=expand(f"{FITS}/G_{{dataset}}.nc", dataset=fem_vs_model_sets(config)),
     output:
         **figure_outputs("fem_vs_model"),
     log:

@@ -363,7 +363,12 @@ properties:
         type: object
         additionalProperties: false
         properties:
-          dataset: {type: string}
+          datasets:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: string}
+            description: "hair sets (synthetic_<pattern> or measurements of kind hairs), one panel each"
           bins: {type: integer, minimum: 2}
       drop_to_hair:
         type: object
