@@ -145,6 +145,11 @@ fem:
   # taylor_hood (P2/P1), measured in docs/physics.md#incompressibility.
   element: p2bubble_p1disc
   condense: true                     # static condensation of p2bubble_p1disc's bubbles and linear pressures
+  # Elastic law (rtgel.fem.material, docs/physics.md#material), G the small-strain shear modulus:
+  # {law: neo_hookean}, the paper's W = (G/2)(I1 - 3); {law: mooney_rivlin, c2_ratio: 0.2},
+  # W = C1 (I1 - 3) + C2 (I2 - 3) with G = 2 (C1 + C2) and c2_ratio = C2/(C1 + C2) in [0, 1);
+  # {law: gent, J_m: 20}, W = -(G/2) J_m ln(1 - (I1 - 3)/J_m), stiffening towards I1 - 3 = J_m (> 0).
+  material: {law: neo_hookean}
   alpha_max: 20.0                    # requested alphas 0, alpha_step, ..., alpha_max
   alpha_step: 0.25
   save_alpha: [2.0, 4.0, 6.0, 8.0, 10.0, 12.0]   # alphas at which the deformed mesh and 2W/G are saved

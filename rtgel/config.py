@@ -54,6 +54,14 @@ def element_from_config(fem_cfg):
     return fem_cfg.get("element", "taylor_hood"), bool(fem_cfg.get("condense", True))
 
 
+def material_from_config(fem_cfg):
+    """The elastic law of config.yaml's `fem` section (rtgel.fem.material.Material; absent:
+    neo-Hookean), its parameter checked against the law (ValueError naming fem.material.<key>)."""
+    from .fem.material import Material
+
+    return Material.from_config(fem_cfg.get("material"))
+
+
 def shape_keys(shapes_cfg) -> list[str]:
     """Job keys of the shape family, known before the shapes exist: 'h<value>' per configured
     h0/l_c (as written with %g) and 'limit' for the stability-limit drop if it is included."""
@@ -292,9 +300,11 @@ def _check_job_keys(cfg):
 
 def _check_fem(cfg):
     """The FEM's alpha grid exists and holds every alpha it is to save (rtgel.fem.curves drops any other);
-    the element-size floor is below its cap (else the cap alone sets the size). The grid's size is
-    checked in rtgel.config_limits."""
+    the element-size floor is below its cap (else the cap alone sets the size); the elastic law has the
+    parameter it takes and no other (the schema bounds each parameter). The grid's size is checked in
+    rtgel.config_limits."""
     fem = cfg["fem"]
+    material_from_config(fem)
     n = load_points(fem["alpha_max"], fem["alpha_step"], "fem", MAX_LOAD_POINTS)
     for k, a in enumerate(fem["save_alpha"]):
         # the grid's alphas are round(i * step, 12) (rtgel.fem.curves.alpha_grid)

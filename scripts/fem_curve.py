@@ -1,10 +1,10 @@
-"""Rule fem: lambda(alpha) of one seed drop by the axisymmetric neo-Hookean FEM (paper Figs. 2-3)."""
+"""Rule fem: lambda(alpha) of one seed drop by the axisymmetric FEM, in the law of fem.material (paper Figs. 2-3)."""
 
 import logging
 import time
 
 from rtgel.datasets import read_dataset, write_dataset
-from rtgel.config import element_from_config, settings_from_config
+from rtgel.config import element_from_config, material_from_config, settings_from_config
 from rtgel.fem.adapt import adapt_from_config
 from rtgel.fem.curves import alpha_grid, solve_drop
 from rtgel.joblog import job_log
@@ -31,6 +31,7 @@ ds = solve_drop(
     element=element,
     condense=condense,
     adapt=adapt_from_config(cfg),
+    material=material_from_config(cfg),
 )
 wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
 ds.attrs["shape_key"] = key

@@ -277,3 +277,28 @@ def test_bad_eq3_bias_and_hair_model_settings_are_refused_naming_the_key(path, v
     """The Eq. 3 study's grid and draws, and the synthetic hair model, stop at start-up, not in the job."""
     msg = refusal(edited(path, value))
     assert named(msg, path) and all(w in msg for w in words), msg
+
+
+@pytest.mark.parametrize("material, words", [
+    ({"law": "gent", "J_m": -1.0}, ["fem.material.J_m", "exclusiveMinimum 0"]),
+    ({"law": "gent", "J_m": INF}, ["fem.material.J_m", "finite"]),
+    ({"law": "mooney_rivlin", "c2_ratio": 1.0}, ["fem.material.c2_ratio", "exclusiveMaximum 1"]),
+    ({"law": "mooney_rivlin"}, ["fem.material.c2_ratio", "required for law mooney_rivlin"]),
+    ({"law": "neo_hookean", "J_m": 20.0}, ["fem.material.J_m", "does not apply"]),
+    ({"law": "ogden"}, ["fem.material.law", "'ogden'"]),
+])
+def test_bad_elastic_law_is_refused_at_start_up_naming_the_key(material, words):
+    """fem.material: the schema bounds each parameter, rtgel.config pairs it with its law; both stop
+    the workflow before any job, naming the key."""
+    msg = refusal(edited(("fem", "material"), material))
+    assert all(w in msg for w in words), msg
+
+
+def test_the_shipped_elastic_law_and_the_others_pass_start_up():
+    """The default neo-Hookean law, and each other law with its parameter, pass the start-up checks."""
+    for material in ({"law": "neo_hookean"}, {"law": "mooney_rivlin", "c2_ratio": 0.2}, {"law": "gent", "J_m": 20.0}):
+        start_up(edited(("fem", "material"), material))
+    cfg = tiny_config()
+    del cfg["fem"]["material"]
+    start_up(cfg)
+    assert cfg["fem"]["material"] == {"law": "neo_hookean"}  # the schema's default filled in

@@ -107,6 +107,18 @@ def test_fem_change_plans_fem_and_what_follows_not_shapes(full_run):
     assert not {"shapes", "instability", "synthetic_data", "fit_initial"} & set(jobs), jobs
 
 
+def test_material_change_plans_every_fem_job_not_shapes(full_run):
+    """Another elastic law (fem.material): every FEM job, the family's collection and the figures'
+    FEM runs, which take the law too; not the shapes."""
+    cfg = tiny_config()
+    cfg["fem"]["material"] = {"law": "gent", "J_m": 20.0}
+    jobs = dry_run(full_run, cfg)
+    n_drops = len(cfg["shapes"]["h0_over_lc"]) + cfg["shapes"]["include_stability_limit"]
+    assert jobs.get("fem") == n_drops and jobs.get("fem_collect") == 1, jobs
+    assert {"fem_figure_drop_to_hair", "fem_figure_stretching"} <= set(jobs), jobs
+    assert not {"shapes", "instability", "synthetic_data", "fit_initial"} & set(jobs), jobs
+
+
 def explain(a, b, paths) -> str:
     """Which variables of the NetCDF files `paths` differ between the runs in `a` and `b`."""
     sets = [ResultSet(str(d), {k: read_dataset(d / "results" / k) for k in paths if k.endswith(".nc")}) for d in (a, b)]

@@ -5,7 +5,8 @@ Modules, lowest first (NGSolve is imported only where it is used, so importing t
 * cell — the unit cell (drop + film) as a netgen geometry and mesh (Materials and Methods);
 * newton — Newton on the saddle point: chord reuse, the bordered displacement-controlled solve,
   the tangent inertia check;
-* neohooke — the incompressible neo-Hookean problem: spaces, the energy, the load, observables;
+* material — the elastic laws (neo-Hookean, Mooney-Rivlin, Gent): energies, stress trace, 2W/G;
+* neohooke — the incompressible hyperelastic problem: spaces, the Lagrangian, the load, observables;
 * continuation — load / displacement continuation through the requested alphas;
 * adapt — refinement between continuation steps where det F departs from 1: indicator, marking,
   the state's exact transfer, the refined mesh's equilibrium;

@@ -20,6 +20,7 @@ from .continuation import (  # noqa: F401  (the datasets' status codes, importab
     ContinuationSettings,
     continuation,
 )
+from .material import Material
 from .neohooke import NeoHookeanCell
 from .validity import STOP_REASONS
 from .newton import NewtonSettings
@@ -65,6 +66,7 @@ def solve_drop(
     element: str = "taylor_hood",
     condense: bool = True,
     adapt: AdaptSettings | None = None,
+    material: Material | None = None,
 ):
     """lambda(alpha) of the drop with profile (r, z) (tip to foot, l_c) as an xarray Dataset.
 
@@ -73,7 +75,8 @@ def solve_drop(
     `film_height` and `radius` default to the paper's cell (FILM_HEIGHT, CELL_RADIUS);
     `threads` pins NGSolve's task manager to that many threads; `element` and `condense` choose the
     mixed element (rtgel.fem.neohooke.mixed_space); `adapt` the refinement inside the continuation
-    (rtgel.fem.adapt; None: the mesh stays as built). Fields and modes are reported at the first
+    (rtgel.fem.adapt; None: the mesh stays as built); `material` the elastic law (rtgel.fem.material;
+    None: neo-Hookean), named in the dataset's material attributes. Fields and modes are reported at the first
     mesh's vertices, whatever the refinement.
     """
     import ngsolve as ng
@@ -86,7 +89,7 @@ def solve_drop(
     save_alphas = np.array([alphas[np.argmin(abs(alphas - a))] for a in save_alphas])
     with ng.TaskManager():
         cell = build_cell(r, z, film_height, radius, spec)
-        problem = NeoHookeanCell(cell, newton, element, condense)
+        problem = NeoHookeanCell(cell, newton, element, condense, material)
         sr, sz, snormal = _surface_reference_points(cell)
         vr, vz, tris = problem.mesh_arrays()
         nsave = len(save_alphas)
@@ -130,7 +133,7 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
     }
     attrs = {
         "title": f"Axisymmetric FEM stretch curve lambda(alpha) of the seed drop h0/l_c = {h0:.6g} (paper Figs. 2-3)",
-        "source": "NGSolve axisymmetric incompressible neo-Hookean finite elements with load continuation",
+        "source": f"NGSolve axisymmetric incompressible {problem.material.name} finite elements with load continuation",
         "h0_over_lc": h0,
         "message": curve.message,
         "stop_reason": curve.stop_reason,
@@ -141,7 +144,8 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
         "stress_unit": "shear modulus G",
         "film_height_lc": cell.film_height,
         "cell_radius_lc": cell.radius,
-        "formulation": "axisymmetric incompressible neo-Hookean, %s, Newton + UMFPACK" % problem.element_description,
+        "formulation": "axisymmetric incompressible %s, %s, Newton + UMFPACK" % (problem.material.name, problem.element_description),
+        **problem.material.attrs(),
         "continuation_steps": curve.steps,
         "continuation_failed_steps": curve.failed_steps,
         "continuation_tip_steps": curve.tip_steps,
@@ -332,6 +336,8 @@ def collect_curves(curves, shapes=None):
     for c in curves[1:]:
         if not (np.array_equal(c.alpha.values, curves[0].alpha.values) and np.array_equal(c.alpha_saved.values, curves[0].alpha_saved.values)):
             raise ValueError("all curves must share the alpha grid and the saved alphas")
+        if c.attrs.get("material") != curves[0].attrs.get("material"):
+            raise ValueError(f"all curves must share the elastic law: {c.attrs.get('material')!r} against {curves[0].attrs.get('material')!r}")
     sizes = {d: max(c.sizes.get(d, 0) for c in curves) for d in ("vertex", "triangle", "surface_point", "refinement")}
     # at least one (padded) refinement entry: netCDF makes an empty dimension unlimited, which the classic
     # model (and nccopy -k classic) takes only as a variable's first dimension
@@ -361,6 +367,7 @@ def collect_curves(curves, shapes=None):
     keep = ("source", "stretch_definition", "length_unit", "stress_unit", "film_height_lc", "cell_radius_lc", "formulation",
             "validity_rule", "cavitation_stress_G", "adaptive_refinement")
     ds.attrs.update({k: curves[0].attrs[k] for k in keep})
+    ds.attrs.update({k: v for k, v in curves[0].attrs.items() if k.startswith("material")})
     ds.attrs["flag_meanings_status"] = STATUS_FLAG_MEANINGS
     ds.attrs["title"] = "Axisymmetric FEM stretch lambda(alpha) of the seed-drop family (paper Fig. 3)"
     return declare_padding(ds)

@@ -16,7 +16,7 @@ import numpy as np
 import xarray as xr
 
 from .. import params, pendant
-from ..config import element_from_config, settings_from_config
+from ..config import element_from_config, material_from_config, settings_from_config
 from .curves import declare_padding, solve_drop
 
 
@@ -35,7 +35,7 @@ def _run(h0, alphas, save, fem_cfg, shapes_cfg, threads):
     element, condense = element_from_config(fem_cfg)
     ds = solve_drop(
         drop.r, drop.z, alphas, save, spec, newton, cont, fem_cfg["film_height"], fem_cfg.get("cell_radius"),
-        threads=threads, element=element, condense=condense,
+        threads=threads, element=element, condense=condense, material=material_from_config(fem_cfg),
     )
     ds = ds.rename({"alpha": "load", "alpha_saved": "saved"})
     ds["alpha"] = ("load", ds["load"].values, {"units": "1", "long_name": "alpha = rho g_eff h0 / G (Eq. 1)"})

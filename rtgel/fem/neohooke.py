@@ -1,10 +1,11 @@
-"""Incompressible neo-Hookean stretching of a gelled drop by the acceleration jump (paper Figs. 2-3).
+"""Incompressible hyperelastic stretching of a gelled drop by the acceleration jump (paper Figs. 2-3).
 
 The paper's FEM model (Materials and Methods), with NGSolve in place of COMSOL:
 
 * Reference configuration: the stress-free drop on its film (rtgel.fem.cell), lengths in l_c, G = 1.
-* Material: incompressible neo-Hookean, W = (G/2)(lambda_1^2 + lambda_2^2 + lambda_3^2 - 3)
-  = (G/2)(tr C - 3). Axisymmetric: with u = (u_r, u_z) in the (r, z) half plane,
+* Material: incompressible, the paper's neo-Hookean W = (G/2)(lambda_1^2 + lambda_2^2 + lambda_3^2 - 3)
+  = (G/2)(tr C - 3) by default, or another law W(F) of rtgel.fem.material (config.yaml fem.material).
+  Axisymmetric: with u = (u_r, u_z) in the (r, z) half plane,
 
       F = [[1 + du_r/dr, du_r/dz, 0], [du_z/dr, 1 + du_z/dz, 0], [0, 0, 1 + u_r/r]],
 
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .material import Material, invariants
 from .newton import NewtonSettings, SaddlePointNewton
 
 
@@ -75,15 +77,18 @@ class NeoHookeanCell(SaddlePointNewton):
     """The discrete saddle-point problem of one unit cell, with its state (u, p) and load alpha.
 
     `cell` is a rtgel.fem.cell.Cell; the drop height h0 (l_c) converts alpha into the body force.
-    `element` and `condense` choose the mixed space (mixed_space). The solver (newton, tangent,
-    state, the inertia check) comes from rtgel.fem.newton.
+    `element` and `condense` choose the mixed space (mixed_space), `material` the elastic law
+    (rtgel.fem.material; None: neo-Hookean). The solver (newton, tangent, state, the inertia check)
+    comes from rtgel.fem.newton.
     """
 
-    def __init__(self, cell, newton: NewtonSettings | None = None, element: str = "taylor_hood", condense: bool = True):
+    def __init__(self, cell, newton: NewtonSettings | None = None, element: str = "taylor_hood", condense: bool = True,
+                 material: Material | None = None):
         import ngsolve as ng
 
         self.cell = cell
         self.element = element
+        self.material = material or Material()
         mesh = cell.mesh
         self.fes, condense = mixed_space(mesh, cell.spec.order, element, condense)
         gf = ng.GridFunction(self.fes)
@@ -95,10 +100,8 @@ class NeoHookeanCell(SaddlePointNewton):
         (u, p) = self.fes.TrialFunction()
         r = ng.x
         F = self.deformation_gradient(u)
-        C = F.trans * F
         J = ng.Det(F)
-        W = 0.5 * (ng.Trace(C) - 3)
-        energy = W - p * (J - 1) - load * u[1]
+        energy = self.material.energy(F) - p * (J - 1) - load * u[1]
         form = ng.BilinearForm(self.fes, symmetric=False, condense=condense)
         form += ng.Variation((energy * r).Compile() * ng.dx)
         self._lagrangian = energy * r  # for the uncondensed tangent of the stability test
@@ -113,7 +116,7 @@ class NeoHookeanCell(SaddlePointNewton):
         self.reference_volume = ng.Integrate(r * ng.dx, mesh)
         Fg = self.deformation_gradient(self.u)
         self._J = ng.Det(Fg)
-        self._I1 = ng.Trace(Fg.trans * Fg)
+        self._I1, self._I2 = invariants(Fg)
         self._tip = mesh(*cell.tip)
         self._edge = mesh(*cell.edge)
         #: u_z at the tip as a functional of the state (e . vec): what the bordered solve prescribes
@@ -131,7 +134,7 @@ class NeoHookeanCell(SaddlePointNewton):
         """Rebuild the problem on `cell` (its mesh refined, rtgel.fem.adapt), keeping the solver's
         counters and the output vertices; the state is zero until the caller transfers it."""
         kept = {k: getattr(self, k) for k in ("assemblies", "factorisations", "residual_evaluations", "output_vertices")}
-        settings = (self.newton_settings, self.element, self.condense)
+        settings = (self.newton_settings, self.element, self.condense, self.material)
         self.__dict__.clear()  # every form, space and cache belonged to the old mesh
         self.__init__(cell, *settings)
         self.__dict__.update(kept)
@@ -221,20 +224,23 @@ class NeoHookeanCell(SaddlePointNewton):
         return float(ng.Integrate((self._J - 1) * ng.x * ng.dx, self.cell.mesh) / self.reference_volume)
 
     def energy_density_2W(self):
-        """2W/G as a CoefficientFunction: the isochoric form J^(-2/3) tr C - 3.
+        """2W/G of the law (rtgel.fem.material) as a CoefficientFunction, at the isochoric invariants
+        J^(-2/3) I1 and J^(-4/3) I2: neo-Hookean J^(-2/3) tr C - 3.
 
-        It equals tr C - 3 (= lambda_1^2 + lambda_2^2 + lambda_3^2 - 3, the paper's 2W/G) where
-        det F = 1; the mixed formulation enforces det F = 1 only weakly, so pointwise tr C - 3
-        could dip slightly below zero, while the isochoric form is >= 0 by construction.
+        It equals 2W(I1, I2) (neo-Hookean: lambda_1^2 + lambda_2^2 + lambda_3^2 - 3, the paper's 2W/G)
+        where det F = 1; the mixed formulation enforces det F = 1 only weakly, so pointwise tr C - 3
+        could dip slightly below zero, while the isochoric invariants are >= 3 by construction.
         """
         import ngsolve as ng
 
-        return self._I1 * ng.IfPos(self._J, self._J, 1e-12) ** (-2.0 / 3.0) - 3
+        J = ng.IfPos(self._J, self._J, 1e-12)
+        return self.material.two_w(self._I1 * J ** (-2.0 / 3.0), self._I2 * J ** (-4.0 / 3.0))
 
     def mean_stress(self):
-        """sigma_m / G = tr(sigma) / 3 with sigma = b / J - p I, the Cauchy stress of W - p (det F - 1)
-        (b = F F^T; at det F = 1 this is G b - p I): hydrostatic tension where positive."""
-        return self._I1 / (3 * self._J) - self.p
+        """sigma_m / G = tr(sigma) / 3 = (2 W1 I1 + 4 W2 I2) / (3 J) - p, the Cauchy stress of
+        W - p (det F - 1) (rtgel.fem.material; neo-Hookean: sigma = b / J - p I, b = F F^T, which at
+        det F = 1 is G b - p I): hydrostatic tension where positive."""
+        return self.material.mean_stress(self._I1, self._I2, self._J, self.p)
 
     def _sample_points(self):
         """Where pointwise fields are sampled in every element, mapped once to all elements: the

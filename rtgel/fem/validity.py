@@ -6,8 +6,9 @@ A converged point is not yet physics. Per converged requested alpha the continua
 * the largest mean stress sigma_m = tr(sigma) / 3 and where it sits in the reference cell;
 * every `stability_every`-th point (and the last one), the number of negative eigenvalues of the
   tangent on the incompressibility constraint (0 on a stable equilibrium);
-* valid: converged, on the stable path (not beyond alpha_unstable), and every sampled J within
-  [1 / j_factor, j_factor]. With j_factor = 2 the local fields (sigma_m, 2W) are mesh-converged to
+* valid: converged, on the stable path (not beyond alpha_unstable), every sampled J within
+  [1 / j_factor, j_factor] and every sampled mean stress finite (not beyond the barrier of the Gent
+  law, rtgel.fem.material). With j_factor = 2 the local fields (sigma_m, 2W) are mesh-converged to
   1-2 % where it holds, and lambda far beyond.
 
 Per curve it derives:
@@ -66,7 +67,12 @@ class Tracker:
             return
         for key, value in pb.validity().items():
             setattr(p, key, value)
-        p.valid = bool(1.0 / s.j_factor <= p.J_min and p.J_max <= s.j_factor)
+        # A sampled stress that is not finite: the field passes the law's barrier between quadrature
+        # points (Gent: I1 - 3 = J_m, rtgel.fem.material.gent), so the mesh does not resolve the strain.
+        resolved = math.isfinite(p.sigma_m_max)
+        if not resolved:
+            log.warning("alpha %g: a sampled mean stress is not finite (beyond the elastic law's barrier): not valid", p.alpha)
+        p.valid = bool(1.0 / s.j_factor <= p.J_min and p.J_max <= s.j_factor and resolved)
         if self.unstable is None and self.n_recorded % s.stability_every == 0:
             p.negative_eigenvalues = self.check_stability()
         self.n_recorded += 1

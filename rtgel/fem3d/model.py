@@ -1,7 +1,8 @@
-"""The incompressible neo-Hookean wedge of the hexagonal cell (the 3D check of paper Figs. 2-3).
+"""The incompressible hyperelastic wedge of the hexagonal cell (the 3D check of paper Figs. 2-3).
 
 The axisymmetric model's formulation (rtgel.fem.neohooke, docs/physics.md) in 3D, lengths in l_c,
-G = 1: W = (1/2)(tr C - 3), F = I + grad u, Taylor-Hood P2/P1 (u, p), the Lagrangian
+G = 1: W(F) of rtgel.fem.material (neo-Hookean W = (1/2)(tr C - 3) by default), F = I + grad u,
+Taylor-Hood P2/P1 (u, p), the Lagrangian
 
     L(u, p) = integral over the wedge of [ W(F) - p (det F - 1) - b u_z ] dV,  b = alpha l_c / h0,
 
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rtgel.fem.material import Material, invariants
 from rtgel.fem.neohooke import NeoHookeanCell
 from rtgel.fem.newton import NewtonSettings, SaddlePointNewton
 
@@ -43,13 +45,15 @@ class WedgeCell(SaddlePointNewton):
 
     The interface of rtgel.fem.neohooke.NeoHookeanCell that rtgel.fem.continuation uses: set_alpha,
     body_force, stretch, tip and edge displacements, volume_change, the tip functional (it has no
-    validity observables, so the continuation does not track them).
+    validity observables, so the continuation does not track them). `material`: the elastic law
+    (rtgel.fem.material; None: neo-Hookean).
     """
 
-    def __init__(self, wedge, newton: NewtonSettings | None = None, penalty: float = PENALTY):
+    def __init__(self, wedge, newton: NewtonSettings | None = None, penalty: float = PENALTY, material: Material | None = None):
         import ngsolve as ng
 
         self.cell = wedge
+        self.material = material or Material()
         mesh = wedge.mesh
         k = wedge.spec.order
         V = ng.VectorH1(mesh, order=k, dirichlet="base", dirichlety="sym0")
@@ -59,7 +63,7 @@ class WedgeCell(SaddlePointNewton):
         load = ng.Parameter(0.0)
         (u, p) = self.fes.TrialFunction()
         F = ng.Id(3) + ng.Grad(u)
-        energy = 0.5 * (ng.Trace(F.trans * F) - 3) - p * (ng.Det(F) - 1) - load * u[2]
+        energy = self.material.energy(F) - p * (ng.Det(F) - 1) - load * u[2]
         normal = _normals(wedge)
         form = ng.BilinearForm(self.fes, symmetric=False)
         form += ng.Variation(energy.Compile() * ng.dx)
@@ -72,7 +76,7 @@ class WedgeCell(SaddlePointNewton):
         self.reference_volume = ng.Integrate(ng.CF(1.0) * ng.dx, mesh)
         Fg = ng.Id(3) + ng.Grad(self.u)
         self._J = ng.Det(Fg)
-        self._I1 = ng.Trace(Fg.trans * Fg)
+        self._I1, self._I2 = invariants(Fg)
         self._points = {name: mesh(*getattr(wedge, name)) for name in ("tip", "edge", "corner")}
         self._points.update(foot_0=mesh(*wedge.foot(0.0)), foot_30=mesh(*wedge.foot(30.0)))
         self.tip_vector = self._point_functional(wedge.tip)
@@ -83,7 +87,7 @@ class WedgeCell(SaddlePointNewton):
     body_force = NeoHookeanCell.body_force
     set_alpha = NeoHookeanCell.set_alpha
     alpha = NeoHookeanCell.alpha
-    #: 2W/G in its isochoric form J^(-2/3) tr C - 3
+    #: 2W/G of the law at the isochoric invariants (neo-Hookean: J^(-2/3) tr C - 3)
     energy_density_2W = NeoHookeanCell.energy_density_2W
 
     def displacement_functional(self, control: str):

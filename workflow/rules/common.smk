@@ -70,8 +70,9 @@ def without_threads(section):
 
 
 def fem_settings():
-    """The FEM stage's mesh and solver settings (not its alpha grid, which the figure runs do not use)."""
-    keys = ("film_height", "cell_radius", "mesh", "newton", "continuation")
+    """The FEM stage's mesh and solver settings and its elastic law (not its alpha grid, which the
+    figure runs do not use)."""
+    keys = ("film_height", "cell_radius", "mesh", "newton", "continuation", "material")
     return {k: config["fem"][k] for k in keys if k in config["fem"]}
 
 

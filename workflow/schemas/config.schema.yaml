@@ -219,6 +219,16 @@ properties:
         type: boolean
         default: true
         description: static condensation of the element-local dofs (p2bubble_p1disc; Taylor-Hood has none)
+      material:
+        type: object
+        default: {law: neo_hookean}
+        additionalProperties: false
+        required: [law]
+        description: "elastic law (rtgel.fem.material); c2_ratio for mooney_rivlin only, J_m for gent only (checked in rtgel.config)"
+        properties:
+          law: {enum: [neo_hookean, mooney_rivlin, gent]}
+          c2_ratio: {type: number, minimum: 0, exclusiveMaximum: 1, description: "Mooney-Rivlin C2/(C1 + C2), in [0, 1)"}
+          J_m: {type: number, exclusiveMinimum: 0, description: "Gent limit of I1 - 3, > 0 and finite"}
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
       save_alpha:
