@@ -72,6 +72,29 @@ def test_circle_wedge_reproduces_the_axisymmetric_stretch(drop, circle_curve):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("law, parameter", [("mooney_rivlin", {"c2_ratio": 0.2}), ("gent", {"J_m": 20.0})])
+def test_circle_wedge_reproduces_the_axisymmetric_stretch_of_each_law(drop, circle_curve, law, parameter):
+    """Reference: the axisymmetric model under the same law (rtgel.fem.material), whose invariants come
+    from the hoop stretch where the wedge's come from the 3D gradient. As for the neo-Hookean law the
+    coarse wedge agrees to 5e-4 at alpha <= 2, while the law moves lambda(2) away from the
+    neo-Hookean wedge's by more than that (axisymmetric, measured: Mooney-Rivlin c2_ratio = 0.2
+    +0.44%, Gent J_m = 20 -0.075%)."""
+    from rtgel.fem.continuation import continuation
+    from rtgel.fem.curves import solve_drop
+    from rtgel.fem.material import Material
+    from rtgel.fem3d.model import WedgeCell
+    from rtgel.fem3d.wedge import build_wedge
+
+    material = Material(law, **parameter)
+    curve = continuation(WedgeCell(build_wedge(drop.r, drop.z, "circle", spec=_spec()), material=material), [0.0, 1.0, 2.0])
+    axi = solve_drop(drop.r, drop.z, [0.0, 1.0, 2.0], element="taylor_hood", material=material)
+    assert curve.message == "all requested alphas reached" and axi.attrs["material_law"] == law
+    np.testing.assert_allclose(curve.array("stretch"), axi.stretch.values, rtol=5e-4)
+    neo_hookean = circle_curve[0].array("stretch")[-1]
+    assert abs(curve.array("stretch")[-1] / neo_hookean - 1) > 5e-4
+
+
+@pytest.mark.slow
 def test_walls_hold_and_volume_is_conserved(circle_curve):
     """Reference: the boundary conditions and incompressibility. The symmetry walls' normal
     displacement is the penalty's slip, traction / 1e7 (below 1e-5 l_c at alpha = 2, against a tip
