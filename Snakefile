@@ -27,6 +27,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/shapes.smk"
 include: "workflow/rules/fem.smk"
 include: "workflow/rules/fem3d.smk"
+include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/fit.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/archive.smk"
@@ -62,3 +63,4 @@ rule all:
         rules.instability.output,
         rules.archive.output,
         rules.figure_axisymmetry_check.output,
+        rules.sensitivity.input,

@@ -186,6 +186,23 @@ fem3d:
   mesh: {}                           # overrides of rtgel.fem3d.wedge.WedgeSpec (empty: its defaults, ~30k dofs)
   threads: 1                         # NGSolve threads
 
+# The sensitivity of the FEM family to its modelling choices (rules/sensitivity.smk): the family of the
+# drops h0_over_lc (each one of shapes.h0_over_lc) rerun under every variant, a name (it names the file
+# results/sensitivity/lambda_alpha_<name>.nc) plus overrides of fem above (mappings merged key by key,
+# material replaced whole). In `snakemake all`, not in `figures`.
+sensitivity:
+  h0_over_lc: [0.5, 1.0, 1.5, 2.0]
+  variants:
+    - {name: film_half, fem: {film_height: 0.025}}            # the film under the drops x 1/2
+    - {name: film_double, fem: {film_height: 0.1}}            # x 2
+    # cell radius pi sqrt(2) l_c x 0.9: x 0.8 (3.55 l_c) lies inside the feet of the drops h0 <= 1.25 l_c
+    # (foot radii 3.6-3.8 l_c), whose cells could not be built
+    - {name: cell_small, fem: {cell_radius: 3.9985946443425298}}
+    - {name: cell_large, fem: {cell_radius: 5.553603672697958}}   # x 1.25
+    - {name: gent_20, fem: {material: {law: gent, J_m: 20.0}}}
+    - {name: gent_50, fem: {material: {law: gent, J_m: 50.0}}}
+    - {name: mooney_rivlin_02, fem: {material: {law: mooney_rivlin, c2_ratio: 0.2}}}
+
 # FEM runs of given drops for the figures (mesh and solver settings from fem above).
 figures:
   drop_to_hair:                   # Fig. 1A analogue: drops at Omega1 and the hairs they become at Omega2

@@ -8,11 +8,12 @@ functions with the resolved config; everything here is plain Python, tested with
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 
 from .config_limits import MAX_HEIGHTS, MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
-from .config_values import check_values
+from .config_values import check_section_strictly, check_values
 
 # The Snakefile imports this module at start-up, which must stay quick (docs/design.md#start-up): the
 # modules that pull in scipy, pandas or xarray (calibration, stats, fem, measurements) are imported
@@ -69,6 +70,42 @@ def shape_keys(shapes_cfg) -> list[str]:
     if shapes_cfg.get("include_stability_limit", False):
         keys.append("limit")
     return keys
+
+
+# --------------------------------------------------------------------------------------------------
+# the sensitivity stage: the FEM family under variants of its settings
+
+#: Keys of `fem` that a sensitivity variant replaces whole instead of merging key by key: a law's
+#: parameter belongs to its law, so a variant naming another law names its parameter too.
+WHOLE_OVERRIDES = ("material",)
+
+
+def sensitivity_variants(cfg) -> list[str]:
+    """The names of the sensitivity variants (config.yaml sensitivity.variants), in their order."""
+    return [v["name"] for v in cfg["sensitivity"]["variants"]]
+
+
+def sensitivity_keys(cfg) -> list[str]:
+    """FEM job keys of the sensitivity stage's drops (sensitivity.h0_over_lc), as shape_keys writes them."""
+    return shape_keys({"h0_over_lc": cfg["sensitivity"]["h0_over_lc"]})
+
+
+def variant_fem(cfg, name) -> dict:
+    """The `fem` section of the sensitivity variant `name`: the main one with the variant's `fem`
+    overrides merged in, nested mappings key by key (mesh: {maxh_rel: 0.1} keeps the other mesh
+    sizes), WHOLE_OVERRIDES replaced whole."""
+    variant = next(v for v in cfg["sensitivity"]["variants"] if v["name"] == name)
+    return _merged(cfg["fem"], variant["fem"])
+
+
+def _merged(base, overrides):
+    out = copy.deepcopy(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict) and key not in WHOLE_OVERRIDES:
+            out[key] = _merged(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
 
 
 # --------------------------------------------------------------------------------------------------
@@ -186,6 +223,7 @@ def check_config(cfg, colour_memo=None) -> None:
     _check_job_keys(cfg)
     _check_fem(cfg)
     _check_fem3d(cfg)
+    _check_sensitivity(cfg)
     _check_figures(cfg)
     check_colours(cfg["plotting"], colour_memo)
 
@@ -315,6 +353,34 @@ def _check_fem(cfg):
     mesh = fem["mesh"]
     if mesh["maxh_min"] > mesh["maxh_max"]:
         raise ValueError(f"config: fem.mesh.maxh_min ({mesh['maxh_min']}) must not exceed fem.mesh.maxh_max ({mesh['maxh_max']})")
+
+
+def _check_sensitivity(cfg):
+    """The sensitivity stage: distinct variant names (they name files, so not only in case), drops of
+    the shape family (whose shapes the jobs read), and each variant's merged `fem` section as good as
+    the main one: the schema read strictly, the job sizes and the cross-checks of `fem`, refused
+    naming the variant."""
+    sens = cfg["sensitivity"]
+    names = sensitivity_variants(cfg)
+    folded = [n.casefold() for n in names]
+    same = sorted({n for n, f in zip(names, folded) if folded.count(f) > 1})
+    if same:
+        raise ValueError(f"config: sensitivity.variants: names {same} appear twice or differ only in case (they name result files)")
+    family = set(shape_keys(cfg["shapes"]))
+    for k, h0 in enumerate(sens["h0_over_lc"]):
+        if f"h{float(h0):g}" not in family:
+            raise ValueError(f"config: sensitivity.h0_over_lc[{k}] = {h0} is not one of shapes.h0_over_lc "
+                             f"{cfg['shapes']['h0_over_lc']} (the stage reruns drops of the shape family)")
+    for k, name in enumerate(names):
+        fem = variant_fem(cfg, name)
+        # the keys the variant overrides, merged (the others passed with the whole config)
+        overridden = {key: fem[key] for key in sens["variants"][k]["fem"]}
+        check_section_strictly("fem", overridden, ("sensitivity", "variants", k, "fem"))
+        try:
+            check_job_sizes({**cfg, "fem": fem})
+            _check_fem({**cfg, "fem": fem})
+        except ValueError as exc:
+            raise ValueError(f"config: sensitivity.variants[{k}] ({name}): {str(exc).removeprefix('config: ')}") from None
 
 
 def _experiment_of(cfg, key, name, need_omega2=False):

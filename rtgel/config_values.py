@@ -141,10 +141,32 @@ def apply_schema(cfg) -> None:
 
 def check_schema_strictly(cfg) -> None:
     """ValueError naming the first key that breaks the schema read strictly (integers, ordered pairs)."""
-    error = next(iter(sorted(_strict_validator().iter_errors(cfg), key=lambda e: list(map(str, e.absolute_path)))), None)
+    _refuse_first(_strict_validator(), cfg, ())
+
+
+@lru_cache(maxsize=None)
+def _section_validator(section: str):
+    """The strict validator of one top-level section of the schema (with the schema's $defs), its
+    required keys left out: it checks some keys of a section."""
+    strict = _strict_validator()
+    schema = {k: v for k, v in strict.schema["properties"][section].items() if k != "required"}
+    return type(strict)({"$defs": strict.schema["$defs"], **schema})
+
+
+def check_section_strictly(section: str, value, where=None) -> None:
+    """ValueError naming the first key of `value`, some keys of the top-level `section`, that breaks
+    the section's schema read strictly: for values the config builds (a sensitivity variant's
+    overrides of `fem` merged into it), named from `where` (a key path; default the section), without
+    validating the whole config again (56 ms)."""
+    _refuse_first(_section_validator(section), value, tuple(where or (section,)))
+
+
+def _refuse_first(validator, instance, prefix) -> None:
+    """ValueError for the first error of `validator` on `instance`, named by its key path after `prefix`."""
+    error = next(iter(sorted(validator.iter_errors(instance), key=lambda e: list(map(str, e.absolute_path)))), None)
     if error is None:
         return
-    where = key_path(error.absolute_path) or "the top level"
+    where = key_path(prefix + tuple(error.absolute_path)) or "the top level"
     if error.validator == "type" and isinstance(error.instance, float):
         raise ValueError(f"config: {where} must be an integer, got {error.instance} (write it without a decimal point)")
     if error.validator in ("pattern", "maxLength", "minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):

@@ -36,6 +36,8 @@ ds = solve_drop(
 wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
 ds.attrs["shape_key"] = key
 ds.attrs["beta"] = beta
+if "variant" in snakemake.wildcards.keys():  # rule sensitivity_fem
+    ds.attrs["sensitivity_variant"] = snakemake.wildcards.variant
 logging.info(
     "%s: h0/l_c = %.6g, %s; %s at alpha %.4g, max alpha reached %g, limit alpha %s, %d factorisations, "
     "%d elements and %d dofs after %d refinements; %.2f s wall, %.2f s CPU",
@@ -43,4 +45,4 @@ logging.info(
     float(ds.limit_alpha), int(ds.factorisations_total), int(ds.n_elements), int(ds.n_dofs), int(ds.n_refinements),
     wall, cpu,
 )
-write_dataset(ds, snakemake.output[0], rule="fem", params={"fem": cfg, "key": key})
+write_dataset(ds, snakemake.output[0], rule=snakemake.rule, params={"fem": cfg, "key": key})

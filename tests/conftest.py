@@ -37,6 +37,8 @@ def tiny_config() -> dict:
         cfg["fit"]["fem_alpha_range"] = [0.0, 2.0]
     if "eq3_bias" in cfg:  # two small patterns below the tiny FEM surface's end (alpha~ ~ 0.9)
         cfg["eq3_bias"].update(n=[100], alpha_tilde_min=0.3, n_alpha_tilde=2, seeds=1)
+    if "sensitivity" in cfg:  # one variant of one drop: one more tiny FEM job
+        cfg["sensitivity"].update(h0_over_lc=[1.0], variants=[{"name": "gent_20", "fem": {"material": {"law": "gent", "J_m": 20.0}}}])
     if "fem3d" in cfg:  # one drop, one step, a coarse wedge: seconds
         cfg["fem3d"].update(h0_over_lc=[1.0], alpha_max=1.0, alpha_step=1.0)
         cfg["fem3d"]["mesh"] = dict(h_drop_rel=0.3, h_min=0.1, h_max=0.4, h_film=0.6)

@@ -23,6 +23,9 @@ set-resources:
   fem:                    # one job per drop shape: 4-10 CPU s and 395 MB at the default mesh;
     runtime: 30           # time and memory grow about in proportion to the dofs (finer fem.mesh)
     mem_mb: 1000
+  sensitivity_fem:        # the FEM job of one drop under one sensitivity variant: as fem (the same mesh
+    runtime: 30           # and solver; a variant that refines fem.mesh needs more, in proportion to the dofs)
+    mem_mb: 1000
   fem3d_axisymmetry:      # the 3D check (snakemake all): ~9 CPU min at the default 3D mesh (28-35k dofs),
     runtime: 60           # UMFPACK's fill-in grows about as dofs^2.5 (docs/physics.md#the-hexagonal-cell-in-3d)
     mem_mb: 4000

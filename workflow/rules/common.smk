@@ -11,10 +11,13 @@ from rtgel.config import (
     hair_sets,
     height_spec,
     initial_set,
+    sensitivity_keys,
+    sensitivity_variants,
     shape_keys,
     stretched_drop_sets,
     stretched_drops_params,
     user_measurements,
+    variant_fem,
 )
 
 # Paths, relative to the working folder (REPORT: the figure captions, relative to the rule files).

@@ -285,6 +285,29 @@ properties:
           max_dofs: {type: integer, minimum: 0}
       threads: {type: integer, minimum: 1}
 
+  sensitivity:
+    type: object
+    additionalProperties: false
+    required: [h0_over_lc, variants]
+    default: {h0_over_lc: [1.0], variants: []}
+    description: "the FEM family of a drop subset under variants of the fem settings (rules/sensitivity.smk)"
+    properties:
+      h0_over_lc: {$ref: "#/$defs/drop_heights", description: "drops of the stage, each one of shapes.h0_over_lc"}
+      variants:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, fem]
+          properties:
+            name: {$ref: "#/$defs/file_name"}
+            fem:
+              type: object
+              minProperties: 1
+              description: "overrides of fem (mappings merged key by key, material replaced whole); the merged section is checked as fem"
+              propertyNames:
+                enum: [film_height, cell_radius, mesh, element, condense, material, alpha_max, alpha_step, save_alpha, continuation, newton, adapt]
+
   fem3d:
     type: object
     additionalProperties: false
