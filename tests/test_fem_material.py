@@ -81,7 +81,7 @@ def uniaxial_cylinder(material, element, radius=0.5, length=1.0, maxh=0.3):
 @pytest.mark.parametrize("law", list(LAWS))
 def test_uniaxial_stretch_matches_the_closed_form_nominal_stress(law, element):
     """Reference: the closed-form nominal stress of each law (nominal_stress). The cylinder is loaded
-    by T = P(lambda*) at lambda* = 1.25 ... 2.5 (Gent J_m = 20: I1 - 3 up to 2.05, its stress 1.11
+    by T = P(lambda*) at lambda* = 1.25 ... 2.5 (Gent J_m = 20: I1 - 3 up to 4.05, its stress 1.25
     times the neo-Hookean one at 2.5); the FEM's stretch gives back T to 1e-6 relative (measured:
     about 1e-10, the Newton tolerance), and its observables their closed forms at interior points:
     the mean stress tr(sigma)/3 = lambda P / 3 (sigma_rr = sigma_thth = 0) and 2W/G = 2 * integral
