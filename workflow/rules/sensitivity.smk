@@ -54,9 +54,16 @@ rule sensitivity_collect:
         "../../scripts/fem_collect.py"
 
 
+# The families, and the per-drop curves, named here so that the archive (dataset_targets) holds every
+# dataset of the stage.
 rule sensitivity:
     input:
         expand(
             f"{SENSITIVITY}/lambda_alpha_{{variant}}.nc",
             variant=sensitivity_variants(config),
+        ),
+        expand(
+            f"{SENSITIVITY}/curves/{{variant}}/{{key}}.nc",
+            variant=sensitivity_variants(config),
+            key=sensitivity_keys(config),
         ),
