@@ -145,6 +145,11 @@ fem:
   # taylor_hood (P2/P1), measured in docs/physics.md#incompressibility.
   element: p2bubble_p1disc
   condense: true                     # static condensation of p2bubble_p1disc's bubbles and linear pressures
+  # Elastic law (rtgel.fem.material, docs/physics.md#material), G the small-strain shear modulus:
+  # {law: neo_hookean}, the paper's W = (G/2)(I1 - 3); {law: mooney_rivlin, c2_ratio: 0.2},
+  # W = C1 (I1 - 3) + C2 (I2 - 3) with G = 2 (C1 + C2) and c2_ratio = C2/(C1 + C2) in [0, 1);
+  # {law: gent, J_m: 20}, W = -(G/2) J_m ln(1 - (I1 - 3)/J_m), stiffening towards I1 - 3 = J_m (> 0).
+  material: {law: neo_hookean}
   alpha_max: 20.0                    # requested alphas 0, alpha_step, ..., alpha_max
   alpha_step: 0.25
   save_alpha: [2.0, 4.0, 6.0, 8.0, 10.0, 12.0]   # alphas at which the deformed mesh and 2W/G are saved
@@ -187,6 +192,23 @@ fem3d:
   film_height: 0.05                  # film below the drops (l_c), as fem.film_height
   mesh: {}                           # overrides of rtgel.fem3d.wedge.WedgeSpec (empty: its defaults, ~30k dofs)
   threads: 1                         # NGSolve threads
+
+# The sensitivity of the FEM family to its modelling choices (rules/sensitivity.smk): the family of the
+# drops h0_over_lc (each one of shapes.h0_over_lc) rerun under every variant, a name (it names the file
+# results/sensitivity/lambda_alpha_<name>.nc) plus overrides of fem above (mappings merged key by key,
+# material replaced whole). In `snakemake all`, not in `figures`.
+sensitivity:
+  h0_over_lc: [0.5, 1.0, 1.5, 2.0]
+  variants:
+    - {name: film_half, fem: {film_height: 0.025}}            # the film under the drops x 1/2
+    - {name: film_double, fem: {film_height: 0.1}}            # x 2
+    # cell radius pi sqrt(2) l_c x 0.9: x 0.8 (3.55 l_c) lies inside the feet of the drops h0 <= 1.25 l_c
+    # (foot radii 3.6-3.8 l_c), whose cells could not be built
+    - {name: cell_small, fem: {cell_radius: 3.9985946443425298}}
+    - {name: cell_large, fem: {cell_radius: 5.553603672697958}}   # x 1.25
+    - {name: gent_20, fem: {material: {law: gent, J_m: 20.0}}}
+    - {name: gent_50, fem: {material: {law: gent, J_m: 50.0}}}
+    - {name: mooney_rivlin_02, fem: {material: {law: mooney_rivlin, c2_ratio: 0.2}}}
 
 # FEM runs of given drops for the figures (mesh and solver settings from fem above).
 figures:

@@ -1,10 +1,10 @@
-"""Rule fem: lambda(alpha) of one seed drop by the axisymmetric neo-Hookean FEM (paper Figs. 2-3)."""
+"""Rule fem: lambda(alpha) of one seed drop by the axisymmetric FEM, in the law of fem.material (paper Figs. 2-3)."""
 
 import logging
 import time
 
 from rtgel.datasets import read_dataset, write_dataset
-from rtgel.config import axis_penalty_from_config, element_from_config, settings_from_config
+from rtgel.config import axis_penalty_from_config, element_from_config, material_from_config, settings_from_config
 from rtgel.fem.adapt import adapt_from_config
 from rtgel.fem.curves import alpha_grid, solve_drop
 from rtgel.joblog import job_log
@@ -31,11 +31,14 @@ ds = solve_drop(
     element=element,
     condense=condense,
     adapt=adapt_from_config(cfg),
+    material=material_from_config(cfg),
     axis_penalty=axis_penalty_from_config(cfg),
 )
 wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
 ds.attrs["shape_key"] = key
 ds.attrs["beta"] = beta
+if "variant" in snakemake.wildcards.keys():  # rule sensitivity_fem
+    ds.attrs["sensitivity_variant"] = snakemake.wildcards.variant
 logging.info(
     "%s: h0/l_c = %.6g, %s; %s at alpha %.4g, max alpha reached %g, limit alpha %s, %d factorisations, "
     "%d elements and %d dofs after %d refinements; %.2f s wall, %.2f s CPU",
@@ -43,4 +46,4 @@ logging.info(
     float(ds.limit_alpha), int(ds.factorisations_total), int(ds.n_elements), int(ds.n_dofs), int(ds.n_refinements),
     wall, cpu,
 )
-write_dataset(ds, snakemake.output[0], rule="fem", params={"fem": cfg, "key": key})
+write_dataset(ds, snakemake.output[0], rule=snakemake.rule, params={"fem": cfg, "key": key})

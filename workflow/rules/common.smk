@@ -11,10 +11,13 @@ from rtgel.config import (
     hair_sets,
     height_spec,
     initial_set,
+    sensitivity_keys,
+    sensitivity_variants,
     shape_keys,
     stretched_drop_sets,
     stretched_drops_params,
     user_measurements,
+    variant_fem,
 )
 
 # Paths, relative to the working folder (REPORT: the figure captions, relative to the rule files).
@@ -70,8 +73,9 @@ def without_threads(section):
 
 
 def fem_settings():
-    """The FEM stage's mesh and solver settings (not its alpha grid, which the figure runs do not use)."""
-    keys = ("film_height", "cell_radius", "mesh", "newton", "continuation")
+    """The FEM stage's mesh and solver settings and its elastic law (not its alpha grid, which the
+    figure runs do not use)."""
+    keys = ("film_height", "cell_radius", "mesh", "newton", "continuation", "material")
     return {k: config["fem"][k] for k in keys if k in config["fem"]}
 
 

@@ -221,6 +221,16 @@ properties:
         type: boolean
         default: true
         description: static condensation of the element-local dofs (p2bubble_p1disc; Taylor-Hood has none)
+      material:
+        type: object
+        default: {law: neo_hookean}
+        additionalProperties: false
+        required: [law]
+        description: "elastic law (rtgel.fem.material); c2_ratio for mooney_rivlin only, J_m for gent only (checked in rtgel.config)"
+        properties:
+          law: {enum: [neo_hookean, mooney_rivlin, gent]}
+          c2_ratio: {type: number, minimum: 0, exclusiveMaximum: 1, description: "Mooney-Rivlin C2/(C1 + C2), in [0, 1)"}
+          J_m: {type: number, exclusiveMinimum: 0, description: "Gent limit of I1 - 3, > 0 and finite"}
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
       save_alpha:
@@ -284,6 +294,29 @@ properties:
           strength: {type: number, minimum: 0, maximum: 1000}
           width: {type: number, exclusiveMinimum: 0, maximum: 4.4}
       threads: {type: integer, minimum: 1}
+
+  sensitivity:
+    type: object
+    additionalProperties: false
+    required: [h0_over_lc, variants]
+    default: {h0_over_lc: [1.0], variants: []}
+    description: "the FEM family of a drop subset under variants of the fem settings (rules/sensitivity.smk)"
+    properties:
+      h0_over_lc: {$ref: "#/$defs/drop_heights", description: "drops of the stage, each one of shapes.h0_over_lc"}
+      variants:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, fem]
+          properties:
+            name: {$ref: "#/$defs/file_name"}
+            fem:
+              type: object
+              minProperties: 1
+              description: "overrides of fem (mappings merged key by key, material replaced whole); the merged section is checked as fem"
+              propertyNames:
+                enum: [film_height, cell_radius, mesh, element, condense, material, alpha_max, alpha_step, save_alpha, continuation, newton, adapt, axis_penalty]
 
   fem3d:
     type: object
