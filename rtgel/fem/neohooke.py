@@ -118,8 +118,9 @@ class NeoHookeanCell(SaddlePointNewton):
 
     `cell` is a rtgel.fem.cell.Cell; the drop height h0 (l_c) converts alpha into the body force.
     `element` and `condense` choose the mixed space (mixed_space), `material` the elastic law
-    (rtgel.fem.material; None: neo-Hookean). The solver (newton, tangent, state, the inertia check)
-    comes from rtgel.fem.newton.
+    (rtgel.fem.material; None: neo-Hookean), `axis_penalty` the consistent penalty on det F - 1 near
+    the axis (AxisPenalty; None: off). The solver (newton, tangent, state, the inertia check) comes
+    from rtgel.fem.newton.
     """
 
     def __init__(self, cell, newton: NewtonSettings | None = None, element: str = "taylor_hood", condense: bool = True,
@@ -137,7 +138,8 @@ class NeoHookeanCell(SaddlePointNewton):
         #: body force density b = alpha l_c / h0 (rho g_eff l_c / G)
         load = ng.Parameter(0.0)
 
-        # The Lagrangian density W(F) - p (det F - 1) - b u_z, weighted by r.
+        # The Lagrangian density W(F) - p (det F - 1) - b u_z, weighted by r, plus the axis penalty,
+        # which is not (AxisPenalty: on the axis it must outweigh the r-weighted terms).
         (u, p) = self.fes.TrialFunction()
         r = ng.x
         F = self.deformation_gradient(u)
