@@ -13,7 +13,7 @@ import json
 import os
 
 from .config_limits import MAX_HEIGHTS, MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
-from .config_values import check_section_strictly, check_values
+from .config_values import check_sections_strictly, check_values
 from .memo import installation_id, read_memo, write_memo
 
 # The Snakefile imports this module at start-up, which must stay quick (docs/design.md#start-up): the
@@ -239,7 +239,7 @@ def check_config(cfg, colour_memo=None, schema_memo=None) -> None:
     _check_job_keys(cfg)
     _check_fem(cfg)
     _check_fem3d(cfg)
-    _check_sensitivity(cfg)
+    _check_sensitivity(cfg, None if schema_memo is None else os.path.splitext(str(schema_memo))[0] + ".variants.json")
     _check_figures(cfg)
     check_colours(cfg["plotting"], colour_memo)
 
@@ -371,11 +371,12 @@ def _check_fem(cfg):
         raise ValueError(f"config: fem.mesh.maxh_min ({mesh['maxh_min']}) must not exceed fem.mesh.maxh_max ({mesh['maxh_max']})")
 
 
-def _check_sensitivity(cfg):
+def _check_sensitivity(cfg, variants_memo=None):
     """The sensitivity stage: distinct variant names (they name files, so not only in case), drops of
     the shape family (whose shapes the jobs read), and each variant's merged `fem` section as good as
     the main one: the schema read strictly, the job sizes and the cross-checks of `fem`, refused
-    naming the variant."""
+    naming the variant. `variants_memo`: remembers the variants' schema checks
+    (rtgel.config_values.check_sections_strictly)."""
     sens = cfg["sensitivity"]
     names = sensitivity_variants(cfg)
     folded = [n.casefold() for n in names]
@@ -387,11 +388,11 @@ def _check_sensitivity(cfg):
         if f"h{float(h0):g}" not in family:
             raise ValueError(f"config: sensitivity.h0_over_lc[{k}] = {h0} is not one of shapes.h0_over_lc "
                              f"{cfg['shapes']['h0_over_lc']} (the stage reruns drops of the shape family)")
-    for k, name in enumerate(names):
-        fem = variant_fem(cfg, name)
-        # the keys the variant overrides, merged (the others passed with the whole config)
-        overridden = {key: fem[key] for key in sens["variants"][k]["fem"]}
-        check_section_strictly("fem", overridden, ("sensitivity", "variants", k, "fem"))
+    merged = [variant_fem(cfg, name) for name in names]
+    # the keys each variant overrides, merged (the others passed with the whole config)
+    check_sections_strictly([("fem", {key: fem[key] for key in sens["variants"][k]["fem"]}, ("sensitivity", "variants", k, "fem"))
+                             for k, fem in enumerate(merged)], variants_memo)
+    for k, (name, fem) in enumerate(zip(names, merged)):
         try:
             check_job_sizes({**cfg, "fem": fem})
             _check_fem({**cfg, "fem": fem})

@@ -225,6 +225,24 @@ def check_section_strictly(section: str, value, where=None) -> None:
     _refuse_first(_section_validator(section), value, tuple(where or (section,)))
 
 
+def check_sections_strictly(checks, memo=None) -> None:
+    """check_section_strictly for each (section, value, where) of `checks`. `memo`: a JSON file
+    (rtgel.memo) remembering the last set of checks that passed with this validator, so that an
+    unchanged set (a no-op start-up) skips jsonschema; anything else is checked in full."""
+    key = None
+    if memo is not None:
+        text = _plain_json({"checks": [[section, value, list(where)] for section, value, where in checks]})
+        if text is not None:
+            key = _digest(text)
+            remembered = read_memo(memo)
+            if remembered.get("validator") == _validator_id() and remembered.get("checks") == key:
+                return
+    for section, value, where in checks:
+        check_section_strictly(section, value, where)
+    if key is not None:
+        write_memo(memo, {"validator": _validator_id(), "checks": key})
+
+
 def _refuse_first(validator, instance, prefix) -> None:
     """ValueError for the first error of `validator` on `instance`, named by its key path after `prefix`."""
     error = next(iter(sorted(validator.iter_errors(instance), key=lambda e: list(map(str, e.absolute_path)))), None)

@@ -308,7 +308,7 @@ def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=st
             raise ValueError(f"{name} must be finite or None, got {value}")
     if not (len(bounds) == 2 and np.all(np.isfinite(bounds)) and 0 < bounds[0] < bounds[1]):
         raise ValueError(f"the alpha~ bounds must be two increasing positive numbers, got {list(bounds)}")
-    LEVEL.require(level, "level")
+    LEVEL.require(level, "the confidence level")
     if np.ndim(beta) == 0:
         BETA.require(beta, "beta")
     method = "fixed" if drops is None else "joint"

@@ -244,7 +244,7 @@ def fit_drops(drops: Drops, surface, lc_m, rho_kg_per_m3, g_eff_m_per_s2, level=
     g_eff_m_per_s2: one value, or one per row. Rows the surface cannot model are left out with a warning
     (and listed); with none left, a ValueError.
     """
-    LEVEL.require(level, "level")
+    LEVEL.require(level, "the confidence level")
     x, y = drops.h0, drops.h
     a = rho_kg_per_m3 * np.broadcast_to(np.asarray(g_eff_m_per_s2, float), x.shape) * lc_m
     keep, excluded = _left_out(drops, surface)
