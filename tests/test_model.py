@@ -41,6 +41,7 @@ def test_no_load_gives_no_stretch_exactly(beta):
     checked."""
     for shape in ((), (1,), (3,), (16,), (17,), (1000,)):
         zero = np.zeros(shape)
+        # exact by construction: model.stretch returns the literal 1.0 where beta alpha = 0 (np.where), no arithmetic
         assert np.all(model.stretch(zero, beta) == 1.0), shape
         assert np.all(model.dstretch_dalpha(zero, beta) == beta / 3.0), shape
         x = np.full(shape, 0.7)
@@ -48,7 +49,7 @@ def test_no_load_gives_no_stretch_exactly(beta):
         assert np.all(model.drop_height(x, 0.0, beta) == x), shape
     mixed = np.array([0.0, 1.0, 0.0, 5.0])
     assert model.stretch(mixed, beta)[[0, 2]].tolist() == [1.0, 1.0]
-    assert model.stretch(0.0, beta) == 1.0 and isinstance(model.stretch(0.0, beta), float)
+    assert model.stretch(0.0, beta) == 1.0 and isinstance(model.stretch(0.0, beta), float)  # exact: the same literal 1.0
 
 
 def test_energy_minimum_by_brute_force():
