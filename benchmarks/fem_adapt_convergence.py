@@ -25,7 +25,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-from rtgel.config import axis_penalty_from_config, element_from_config, settings_from_config  # noqa: E402
+from rtgel.config import solve_drop_settings  # noqa: E402
 from rtgel.fem.adapt import adapt_from_config  # noqa: E402
 from rtgel.fem.curves import alpha_grid, solve_drop  # noqa: E402
 from rtgel.pendant import pendant_drop  # noqa: E402
@@ -36,13 +36,10 @@ CHECKED = (12.0, 16.0, 20.0)
 
 def run(h0, cfg, adapt):
     """One drop's curve dataset with these refinement settings, and its CPU time."""
-    spec, newton, cont = settings_from_config(cfg)
-    element, condense = element_from_config(cfg)
     drop = pendant_drop(h0)
     t = time.process_time()
-    ds = solve_drop(drop.r, drop.z, alpha_grid(cfg["alpha_max"], cfg["alpha_step"]), [], spec, newton, cont,
-                    cfg["film_height"], cfg.get("cell_radius"), 1, element, condense, adapt,
-                    axis_penalty_from_config(cfg))
+    ds = solve_drop(drop.r, drop.z, alpha_grid(cfg["alpha_max"], cfg["alpha_step"]), [],
+                    **{**solve_drop_settings(cfg), "adapt": adapt})
     return ds, time.process_time() - t
 
 

@@ -72,6 +72,21 @@ def material_from_config(fem_cfg):
     return Material.from_config(fem_cfg.get("material"))
 
 
+def solve_drop_settings(fem_cfg, adapt: bool = True) -> dict:
+    """The keyword arguments of rtgel.fem.curves.solve_drop that config.yaml's `fem` section sets:
+    mesh, Newton and continuation settings, film and cell, element, elastic law, axis penalty and
+    (with `adapt`) the refinement. One place, so that the FEM jobs, the figure runs (which never
+    refine), the benchmarks and the tests solve the same problem."""
+    from .fem.adapt import adapt_from_config
+
+    spec, newton, continuation = settings_from_config(fem_cfg)
+    element, condense = element_from_config(fem_cfg)
+    return dict(spec=spec, newton=newton, settings=continuation, film_height=fem_cfg["film_height"],
+                radius=fem_cfg.get("cell_radius"), element=element, condense=condense,
+                adapt=adapt_from_config(fem_cfg) if adapt else None, material=material_from_config(fem_cfg),
+                axis_penalty=axis_penalty_from_config(fem_cfg))
+
+
 def shape_keys(shapes_cfg) -> list[str]:
     """Job keys of the shape family, known before the shapes exist: 'h<value>' per configured
     h0/l_c (as written with %g) and 'limit' for the stability-limit drop if it is included."""

@@ -4,8 +4,7 @@ import logging
 import time
 
 from rtgel.datasets import read_dataset, write_dataset
-from rtgel.config import axis_penalty_from_config, element_from_config, material_from_config, settings_from_config
-from rtgel.fem.adapt import adapt_from_config
+from rtgel.config import solve_drop_settings
 from rtgel.fem.curves import alpha_grid, solve_drop
 from rtgel.joblog import job_log
 from rtgel.pendant import select_shape
@@ -14,26 +13,9 @@ job_log(snakemake)
 cfg = snakemake.params.fem
 key = snakemake.wildcards.key
 r, z, h0, beta = select_shape(read_dataset(snakemake.input.shapes), key)
-spec, newton, continuation = settings_from_config(cfg)
-element, condense = element_from_config(cfg)
 wall0, cpu0 = time.perf_counter(), time.process_time()
-ds = solve_drop(
-    r,
-    z,
-    alpha_grid(cfg["alpha_max"], cfg["alpha_step"]),
-    cfg["save_alpha"],
-    spec,
-    newton,
-    continuation,
-    cfg["film_height"],
-    cfg.get("cell_radius"),
-    threads=snakemake.threads,
-    element=element,
-    condense=condense,
-    adapt=adapt_from_config(cfg),
-    material=material_from_config(cfg),
-    axis_penalty=axis_penalty_from_config(cfg),
-)
+ds = solve_drop(r, z, alpha_grid(cfg["alpha_max"], cfg["alpha_step"]), cfg["save_alpha"], threads=snakemake.threads,
+                **solve_drop_settings(cfg))
 wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
 ds.attrs["shape_key"] = key
 ds.attrs["beta"] = beta

@@ -4,10 +4,8 @@ import numpy as np
 import pytest
 
 from conftest import run_snakemake
-from rtgel.fem.adapt import adapt_from_config
 from rtgel.fem.curves import STATUS_CONVERGED, alpha_grid, solve_drop
-from rtgel.config import (axis_penalty_from_config, element_from_config, material_from_config, settings_from_config,
-                          shape_keys)
+from rtgel.config import shape_keys, solve_drop_settings
 from rtgel import pendant
 from rtgel.datasets import read_dataset
 
@@ -37,12 +35,8 @@ def test_fem_stage(tmp_path, tiny):
     for k, n in enumerate(fem.n_triangles.values):
         assert np.all(fem.triangles.values[k, :n] >= 0) and np.all(fem.triangles.values[k, n:] == -1)
     drop = pendant.pendant_drop(1.0, n_points=tiny["shapes"]["n_profile_points"])
-    spec, newton, cont = settings_from_config(cfg)
-    element, condense = element_from_config(cfg)
     # every setting the job takes (scripts/fem_curve.py), so that the two runs solve the same problem
-    ref = solve_drop(drop.r, drop.z, alphas, [], spec, newton, cont, cfg["film_height"], cfg.get("cell_radius"),
-                     element=element, condense=condense, adapt=adapt_from_config(cfg),
-                     material=material_from_config(cfg), axis_penalty=axis_penalty_from_config(cfg))
+    ref = solve_drop(drop.r, drop.z, alphas, [], **solve_drop_settings(cfg))
     got = fem.stretch.sel(h0_over_lc=1.0, method="nearest").values
     assert np.allclose(got, ref.stretch.values, atol=1e-9)
     assert (tmp_path / "results/figures/lambda_alpha.pdf").read_bytes()[:4] == b"%PDF"

@@ -16,7 +16,7 @@ import numpy as np
 import xarray as xr
 
 from .. import params, pendant
-from ..config import axis_penalty_from_config, element_from_config, material_from_config, settings_from_config
+from ..config import solve_drop_settings
 from .curves import declare_padding, solve_drop
 
 
@@ -31,13 +31,7 @@ def alpha_at_speed(exp, omega_rpm, G_Pa, h0_over_lc):
 
 def _run(h0, alphas, save, fem_cfg, shapes_cfg, threads):
     drop = pendant.pendant_drop(h0, n_points=shapes_cfg["n_profile_points"], rtol=shapes_cfg["rtol"])
-    spec, newton, cont = settings_from_config(fem_cfg)
-    element, condense = element_from_config(fem_cfg)
-    ds = solve_drop(
-        drop.r, drop.z, alphas, save, spec, newton, cont, fem_cfg["film_height"], fem_cfg.get("cell_radius"),
-        threads=threads, element=element, condense=condense, material=material_from_config(fem_cfg),
-        axis_penalty=axis_penalty_from_config(fem_cfg),
-    )
+    ds = solve_drop(drop.r, drop.z, alphas, save, threads=threads, **solve_drop_settings(fem_cfg, adapt=False))
     ds = ds.rename({"alpha": "load", "alpha_saved": "saved"})
     ds["alpha"] = ("load", ds["load"].values, {"units": "1", "long_name": "alpha = rho g_eff h0 / G (Eq. 1)"})
     ds["alpha_saved"] = ("saved", ds["saved"].values, {"units": "1", "long_name": "alpha at which fields are saved"})
