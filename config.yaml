@@ -190,6 +190,9 @@ fem3d:
   alpha_max: 8.0                     # requested alphas 0, alpha_step, ..., alpha_max
   alpha_step: 1.0
   film_height: 0.05                  # film below the drops (l_c), as fem.film_height
+  # Elastic law of the wedges and of their axisymmetric reference, in fem.material's form (e.g.
+  # material: {law: gent, J_m: 20.0}). Absent (as here): fem.material's, the law the workflow runs the
+  # axisymmetric model with, so the check is of that model, and a change of fem.material reruns it.
   mesh: {}                           # overrides of rtgel.fem3d.wedge.WedgeSpec (empty: its defaults, ~30k dofs)
   threads: 1                         # NGSolve threads
 

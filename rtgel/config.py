@@ -72,6 +72,37 @@ def material_from_config(fem_cfg):
     return Material.from_config(fem_cfg.get("material"))
 
 
+def fem3d_material_section(cfg) -> dict:
+    """The 3D check's elastic law as a config section: fem3d.material, or where that is absent
+    fem.material. The check measures what the circular cell costs the axisymmetric model, so by
+    default it runs the law that model runs in the workflow; fem3d.material checks another.
+    Resolved here, before the job, so that the rule's params hold the law it runs (docs/design.md#freshness)."""
+    section = cfg["fem3d"].get("material")
+    if section is None:
+        section = cfg["fem"].get("material")
+    return copy.deepcopy(dict(section or {}))
+
+
+def fem3d_params(cfg) -> dict:
+    """The settings of the 3D check's job (config.yaml fem3d without its thread count, which changes
+    how fast it runs, not its result) with its elastic law resolved (fem3d_material_section)."""
+    out = {k: copy.deepcopy(v) for k, v in cfg["fem3d"].items() if k != "threads"}
+    out["material"] = fem3d_material_section(cfg)
+    return out
+
+
+def fem3d_check_settings(fem3d_cfg) -> dict:
+    """The keyword arguments of rtgel.fem3d.check.check_dataset that the 3D check's settings
+    (fem3d_params) set: the wedge's mesh (rtgel.fem3d.wedge.WedgeSpec), the film height, and the
+    elastic law of the wedges and of their axisymmetric reference (rtgel.fem.material; absent:
+    neo-Hookean; a bad one a ValueError naming fem3d.material.<key>)."""
+    from .fem.material import Material
+    from .fem3d.wedge import WedgeSpec
+
+    return dict(spec=WedgeSpec(**fem3d_cfg["mesh"]), film_height=fem3d_cfg["film_height"],
+                material=Material.from_config(fem3d_cfg.get("material"), key="fem3d.material"))
+
+
 def solve_drop_settings(fem_cfg, adapt: bool = True) -> dict:
     """The keyword arguments of rtgel.fem.curves.solve_drop that config.yaml's `fem` section sets:
     mesh, Newton and continuation settings, film and cell, element, elastic law, axis penalty and
@@ -466,8 +497,13 @@ def _check_figures(cfg):
 
 
 def _check_fem3d(cfg):
-    """The 3D check as the FEM stage: its alpha grid a multiple of its step (rtgel.config_limits) and its
-    element-size floor below the cap."""
+    """The 3D check as the FEM stage: its alpha grid a multiple of its step (rtgel.config_limits), its
+    element-size floor below the cap, and its own elastic law, if it has one, with the parameter that
+    law takes and no other (absent, it runs fem.material's, checked in _check_fem)."""
+    if cfg["fem3d"].get("material") is not None:
+        from .fem.material import Material
+
+        Material.from_config(cfg["fem3d"]["material"], key="fem3d.material")
     mesh = {**WEDGE_SPEC_DEFAULTS, **cfg["fem3d"]["mesh"]}
     h_min, h_max = mesh["h_min"], mesh["h_max"]
     if h_min > h_max:

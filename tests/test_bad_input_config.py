@@ -255,6 +255,7 @@ def test_the_tiny_and_shipped_configs_pass():
     (lambda c: c["instability"].update(n_omega1=5.0), ["instability.n_omega1", "integer"]),
     (lambda c: c["fit"].update(alpha_tilde_bounds=[60.0, 0.001]), ["fit.alpha_tilde_bounds", "increasing"]),
     (lambda c: c["figures"]["drop_to_hair"].update(experiment="nope"), ["figures.drop_to_hair.experiment", "'nope'"]),
+    (lambda c: c["fem3d"].update(material={"law": "mooney_rivlin"}), ["fem3d.material.c2_ratio", "required"]),
 ])
 def test_dry_run_stops_at_start_up_naming_the_key(tmp_path, edit, words):
     """Before: a dry run passed (and a real one ran jobs, writing NaN, or failed late without the key)."""
@@ -359,3 +360,47 @@ def test_the_shipped_elastic_law_and_the_others_pass_start_up():
     del cfg["fem"]["material"]
     start_up(cfg)
     assert cfg["fem"]["material"] == {"law": "neo_hookean"}  # the schema's default filled in
+
+
+@pytest.mark.parametrize("material, words", [
+    ({"law": "gent", "J_m": -1.0}, ["fem3d.material.J_m", "exclusiveMinimum 0"]),
+    ({"law": "gent", "J_m": INF}, ["fem3d.material.J_m", "finite"]),
+    ({"law": "gent"}, ["fem3d.material.J_m", "required for law gent"]),
+    ({"law": "gent", "J_m": 20.0, "c2_ratio": 0.2}, ["fem3d.material.c2_ratio", "does not apply", "takes J_m"]),
+    ({"law": "mooney_rivlin", "c2_ratio": 1.0}, ["fem3d.material.c2_ratio", "exclusiveMaximum 1"]),
+    ({"law": "mooney_rivlin", "c2_ratio": -0.1}, ["fem3d.material.c2_ratio", "minimum 0"]),
+    ({"law": "mooney_rivlin"}, ["fem3d.material.c2_ratio", "required for law mooney_rivlin"]),
+    ({"law": "neo_hookean", "J_m": 20.0}, ["fem3d.material.J_m", "does not apply"]),
+    ({"law": "ogden"}, ["fem3d.material.law", "'ogden'"]),
+    ({"J_m": 20.0}, ["fem3d.material", "'law' is a required property"]),
+    ({"law": "gent", "J_m": 20.0, "jm": 3.0}, ["fem3d.material", "'jm'"]),
+])
+def test_bad_elastic_law_of_the_3d_check_is_refused_at_start_up_naming_the_key(material, words):
+    """fem3d.material as fem.material: the schema bounds each parameter, rtgel.config pairs it with its
+    law; both stop the workflow before any job, naming the 3D check's key (not fem.material's)."""
+    msg = refusal(edited(("fem3d", "material"), material))
+    assert all(w in msg for w in words) and "config: fem.material" not in msg, msg
+
+
+def test_the_3d_check_takes_its_own_elastic_law_or_else_that_of_fem():
+    """fem3d.material, where given, is the law of the 3D check's job (each law with its parameter passes
+    start-up); absent (the schema gives it no default), the job runs fem.material's law, the law of the
+    axisymmetric model it checks, and its params hold that law, so a change of fem.material reruns it."""
+    from rtgel.config import fem3d_check_settings, fem3d_params
+    from rtgel.fem.material import Material
+
+    for material in ({"law": "neo_hookean"}, {"law": "mooney_rivlin", "c2_ratio": 0.2}, {"law": "gent", "J_m": 20.0}):
+        cfg = edited(("fem3d", "material"), material)
+        cfg["fem"]["material"] = {"law": "gent", "J_m": 50.0}
+        start_up(cfg)
+        assert fem3d_params(cfg)["material"] == material
+        assert fem3d_check_settings(fem3d_params(cfg))["material"] == Material(**material)
+    cfg = edited(("fem", "material"), {"law": "mooney_rivlin", "c2_ratio": 0.2})
+    start_up(cfg)
+    assert "material" not in cfg["fem3d"]
+    params = fem3d_params(cfg)
+    assert params["material"] == {"law": "mooney_rivlin", "c2_ratio": 0.2} and "threads" not in params
+    assert fem3d_check_settings(params)["material"] == Material("mooney_rivlin", c2_ratio=0.2)
+    cfg = tiny_config()
+    start_up(cfg)
+    assert fem3d_check_settings(fem3d_params(cfg))["material"] == Material()  # the shipped default: neo-Hookean

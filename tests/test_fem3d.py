@@ -95,6 +95,38 @@ def test_circle_wedge_reproduces_the_axisymmetric_stretch_of_each_law(drop, circ
 
 
 @pytest.mark.slow
+def test_check_under_another_law_set_in_the_config_agrees_with_the_axisymmetric_model_under_it(tiny):
+    """Reference: the hexagonal cell's axisymmetry (docs/physics.md#the-hexagonal-cell-in-3d: the hexagon
+    changes lambda by < 0.01% up to alpha = 6, so lambda_hex = lambda_axi to the 3D model's own error),
+    under the Mooney-Rivlin law c2_ratio = 0.2 set as fem3d.material and taken the rule's way
+    (rtgel.config.fem3d_params, fem3d_check_settings, check_dataset). On the coarse wedge at alpha <= 2,
+    |lambda_hex / lambda_axi - 1| measured 3.4e-4 (hexagon - circle 2.1e-4, circle - axisymmetric
+    1.2e-4), within the tolerance 5e-4 of the neo-Hookean check above; the law moves lambda_axi(2) from
+    the neo-Hookean model's by +0.44%, so a wedge or a reference left neo-Hookean fails."""
+    from rtgel.config import fem3d_check_settings, fem3d_params
+    from rtgel.config_values import apply_schema
+    from rtgel.fem.curves import alpha_grid, solve_drop
+    from rtgel.fem3d.check import check_dataset
+
+    tiny["fem3d"].update(h0_over_lc=[1.0], alpha_max=2.0, alpha_step=1.0, mesh=dict(COARSE),
+                         material={"law": "mooney_rivlin", "c2_ratio": 0.2})
+    apply_schema(tiny)
+    cfg, shapes = fem3d_params(tiny), tiny["shapes"]
+    drops = []
+    for h0 in cfg["h0_over_lc"]:  # as scripts/fem3d_axisymmetry.py
+        drop = pendant_drop(h0, shapes["n_profile_points"], shapes["rtol"])
+        drops.append((float(h0), drop.r, drop.z))
+    ds = check_dataset(drops, alpha_grid(cfg["alpha_max"], cfg["alpha_step"]), **fem3d_check_settings(cfg))
+    assert ds.attrs["material_law"] == "mooney_rivlin" and ds.attrs["material_c2_ratio"] == 0.2  # the value as written
+    assert "Mooney-Rivlin" in ds.attrs["formulation"] and "Mooney-Rivlin" in ds.attrs["formulation_axi"]
+    assert np.all(ds.status_hexagon.values == 0) and np.all(ds.status_axi.values == 0)
+    np.testing.assert_allclose(ds.stretch_hex.values, ds.stretch_axi.values, rtol=5e-4)
+    _, r, z = drops[0]
+    neo_hookean = solve_drop(r, z, ds.alpha.values, element="taylor_hood", film_height=cfg["film_height"])
+    assert ds.stretch_axi.values[0, -1] / neo_hookean.stretch.values[-1] - 1 > 3e-3
+
+
+@pytest.mark.slow
 def test_walls_hold_and_volume_is_conserved(circle_curve):
     """Reference: the boundary conditions and incompressibility. The symmetry walls' normal
     displacement is the penalty's slip, traction / 1e7 (below 1e-5 l_c at alpha = 2, against a tip
@@ -111,7 +143,8 @@ def test_walls_hold_and_volume_is_conserved(circle_curve):
 def test_rule_writes_the_check_and_its_figure(tmp_path, tiny):
     """Reference: the dataset contract (rtgel.datasets.check_metadata: units and long names) and the
     identity relative_difference = stretch_hex / stretch_axi - 1; the job log has one line per alpha
-    step of each of its three curves."""
+    step of each of its three curves; without fem3d.material the check runs fem.material's law (the
+    shipped neo-Hookean one) and says so."""
     from rtgel.datasets import check_metadata, read_dataset
 
     run_snakemake(tmp_path, tiny, "results/figures/axisymmetry_check.png")
@@ -120,6 +153,7 @@ def test_rule_writes_the_check_and_its_figure(tmp_path, tiny):
     assert ds.stretch_hex.dims == ("h0_over_lc", "alpha")
     np.testing.assert_allclose(ds.relative_difference, ds.stretch_hex / ds.stretch_axi - 1)
     assert np.all(ds.stretch_hex.values[:, -1] > 1.0)
+    assert "material" not in tiny["fem3d"] and ds.attrs["material_law"] == tiny["fem"]["material"]["law"] == "neo_hookean"
     log = (tmp_path / "results/logs/fem3d_axisymmetry.log").read_text()
     assert log.count("alpha 1: lambda") == 3
     assert (tmp_path / "results/figures/axisymmetry_check.csv").stat().st_size > 0

@@ -79,6 +79,28 @@ def invariants(F):
     return I1, 0.5 * (I1 * I1 - ng.Trace(C * C))
 
 
+def check_law(law, c2_ratio=None, J_m=None, key: str = "fem.material") -> None:
+    """The law is one of LAWS with the parameter it takes and no other, in range; else a ValueError
+    naming the config key `key`.<name> (fem.material, or fem3d.material)."""
+    key = f"config: {key}"
+    if law not in LAWS:
+        raise ValueError(f"{key}.law = {law!r} is not one of {list(LAWS)}")
+    wanted = LAWS[law]
+    given = {"c2_ratio": c2_ratio, "J_m": J_m}
+    for name, value in given.items():
+        if name == wanted and value is None:
+            raise ValueError(f"{key}.{name} is required for law {law}")
+        if name != wanted and value is not None:
+            raise ValueError(f"{key}.{name} does not apply to law {law} (it takes {wanted or 'no parameter'})")
+    value = None if wanted is None else given[wanted]
+    if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)):
+        raise ValueError(f"{key}.{wanted} = {value!r} must be a finite number")
+    if wanted == "c2_ratio" and not 0 <= value < 1:
+        raise ValueError(f"{key}.c2_ratio = {value!r} must lie in [0, 1) (C2 / (C1 + C2); 1 leaves no I1 term)")
+    if wanted == "J_m" and not value > 0:
+        raise ValueError(f"{key}.J_m = {value!r} must be > 0 (the Gent limit of I1 - 3)")
+
+
 # -- the law of one run ----------------------------------------------------------------------------
 
 
@@ -88,7 +110,7 @@ class Material:
 
     law: one of LAWS; c2_ratio: C2 / (C1 + C2) in [0, 1), for mooney_rivlin only; J_m: the Gent
     limit of I1 - 3, > 0 and finite, for gent only. A bad combination is a ValueError naming the
-    config key (fem.material.<key>).
+    config key (check_law: fem.material.<key>; from_config names its section's).
     """
 
     law: str = "neo_hookean"
@@ -96,31 +118,17 @@ class Material:
     J_m: float | None = None
 
     def __post_init__(self):
-        key = "config: fem.material"
-        if self.law not in LAWS:
-            raise ValueError(f"{key}.law = {self.law!r} is not one of {list(LAWS)}")
-        wanted = LAWS[self.law]
-        for name in ("c2_ratio", "J_m"):
-            value = getattr(self, name)
-            if name == wanted and value is None:
-                raise ValueError(f"{key}.{name} is required for law {self.law}")
-            if name != wanted and value is not None:
-                raise ValueError(f"{key}.{name} does not apply to law {self.law} (it takes {wanted or 'no parameter'})")
-        value = None if wanted is None else getattr(self, wanted)
-        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)):
-            raise ValueError(f"{key}.{wanted} = {value!r} must be a finite number")
-        if wanted == "c2_ratio" and not 0 <= value < 1:
-            raise ValueError(f"{key}.c2_ratio = {value!r} must lie in [0, 1) (C2 / (C1 + C2); 1 leaves no I1 term)")
-        if wanted == "J_m" and not value > 0:
-            raise ValueError(f"{key}.J_m = {value!r} must be > 0 (the Gent limit of I1 - 3)")
+        check_law(self.law, self.c2_ratio, self.J_m)
 
     @classmethod
-    def from_config(cls, section) -> "Material":
-        """The law of config.yaml's fem.material (absent or empty: neo-Hookean)."""
+    def from_config(cls, section, key: str = "fem.material") -> "Material":
+        """The law of a config.yaml material section (absent or empty: neo-Hookean): fem.material, or
+        fem3d.material for the 3D check; `key` is the section the errors name."""
         section = dict(section or {})
         unknown = sorted(set(section) - {"law", "c2_ratio", "J_m"})
         if unknown:
-            raise ValueError(f"config: fem.material: unknown keys {unknown} (law, c2_ratio, J_m)")
+            raise ValueError(f"config: {key}: unknown keys {unknown} (law, c2_ratio, J_m)")
+        check_law(section.get("law", "neo_hookean"), section.get("c2_ratio"), section.get("J_m"), key)
         return cls(**section)
 
     @property

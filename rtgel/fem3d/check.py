@@ -7,6 +7,9 @@ meshes share their drop and core sizes, so their discretisation errors cancel); 
 the axisymmetric curve is the 3D model's own error. The film's uneven deflection is u_z of the film
 surface at the hexagon's corner against its edge midpoint, and just outside the foot at 30 against
 0 degrees. The hexagon's deformed surface with 2W/G at the largest alpha goes along for the figure.
+All three curves take the same elastic law (rtgel.fem.material; the workflow's fem3d.material, or
+fem.material where that is absent: rtgel.config.fem3d_material_section), so the check is of the
+axisymmetric model under the law it runs.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import numpy as np
 from rtgel.datasets import MISSING_REASON
 from rtgel.fem.continuation import STATUS_FLAG_MEANINGS, continuation
 from rtgel.fem.curves import STRETCH_DEFINITION, solve_drop
+from rtgel.fem.material import Material
 
 from .model import WedgeCell
 from .wedge import OUTER_KINDS, build_wedge
@@ -29,13 +33,14 @@ log = logging.getLogger(__name__)
 FILM_POINTS = ("edge", "corner", "foot_0", "foot_30")
 
 
-def wedge_curve(r, z, outer, alphas, spec=None, newton=None, settings=None, film_height=None):
-    """The wedge's curve through `alphas`, the film's u_z at FILM_POINTS, the surface at the last alpha."""
+def wedge_curve(r, z, outer, alphas, spec=None, newton=None, settings=None, film_height=None, material=None):
+    """The wedge's curve through `alphas`, the film's u_z at FILM_POINTS, the surface at the last alpha;
+    `material` the elastic law (rtgel.fem.material; None: neo-Hookean)."""
     import ngsolve as ng
 
     kw = {} if film_height is None else {"film_height": film_height}
     wedge = build_wedge(r, z, outer, spec=spec, **kw)
-    problem = WedgeCell(wedge, newton)
+    problem = WedgeCell(wedge, newton, material=material)
     film = np.full((len(FILM_POINTS), len(alphas)), np.nan)
     surface = {}
 
@@ -47,8 +52,8 @@ def wedge_curve(r, z, outer, alphas, spec=None, newton=None, settings=None, film
     t0, c0 = time.perf_counter(), time.process_time()
     with ng.TaskManager():
         curve = continuation(problem, alphas, settings, save_alphas=alphas, on_save=on_save)
-    log.info("%s wedge, h0/l_c = %.6g: %d dofs, %s; %d factorisations, %.1f s wall, %.1f s CPU",
-             outer, problem.h0, problem.fes.ndof, curve.message, curve.factorisations,
+    log.info("%s wedge (%s), h0/l_c = %.6g: %d dofs, %s; %d factorisations, %.1f s wall, %.1f s CPU",
+             outer, problem.material.name, problem.h0, problem.fes.ndof, curve.message, curve.factorisations,
              time.perf_counter() - t0, time.process_time() - c0)
     return curve, problem, film, surface
 
@@ -69,13 +74,16 @@ def deformed_surface(problem):
     return dict(xyz=ref + u, two_w=p1.vec.FV().NumPy()[: mesh.nv][used].copy(), triangles=renumber[tris])
 
 
-def drop_check(r, z, alphas, spec=None, newton=None, settings=None, film_height=None):
-    """One drop's lambda_axi, lambda_circle, lambda_hex over `alphas`, with the film's deflection."""
+def drop_check(r, z, alphas, spec=None, newton=None, settings=None, film_height=None, material=None):
+    """One drop's lambda_axi, lambda_circle, lambda_hex over `alphas`, with the film's deflection; the
+    wedges and their axisymmetric reference under the same elastic law `material` (None: neo-Hookean)."""
     alphas = np.asarray(alphas, float)
-    axi = solve_drop(r, z, alphas, newton=newton, settings=settings, film_height=film_height, element="taylor_hood")
-    out = {"stretch_axi": axi.stretch.values, "status_axi": axi.status.values, "n_dofs_axi": int(axi.n_dofs)}
+    axi = solve_drop(r, z, alphas, newton=newton, settings=settings, film_height=film_height, element="taylor_hood",
+                     material=material)
+    out = {"stretch_axi": axi.stretch.values, "status_axi": axi.status.values, "n_dofs_axi": int(axi.n_dofs),
+           "formulation_axi": axi.attrs["formulation"]}
     for outer in OUTER_KINDS:
-        curve, problem, film, surface = wedge_curve(r, z, outer, alphas, spec, newton, settings, film_height)
+        curve, problem, film, surface = wedge_curve(r, z, outer, alphas, spec, newton, settings, film_height, material)
         out[f"stretch_{outer}"] = curve.array("stretch")
         out[f"status_{outer}"] = curve.array("status")
         out[f"volume_change_{outer}"] = curve.array("volume_change")
@@ -91,12 +99,15 @@ def _pad(a, n, fill):
     return np.concatenate([a, np.full((n - len(a),) + a.shape[1:], fill, dtype=a.dtype)])
 
 
-def check_dataset(drops, alphas, spec=None, newton=None, settings=None, film_height=None):
-    """The dataset over h0_over_lc and alpha; `drops` are (h0, r, z) with profiles tip to foot."""
+def check_dataset(drops, alphas, spec=None, newton=None, settings=None, film_height=None, material=None):
+    """The dataset over h0_over_lc and alpha; `drops` are (h0, r, z) with profiles tip to foot;
+    `material` the elastic law of the wedges and of their axisymmetric reference (rtgel.fem.material;
+    None: neo-Hookean), named in the dataset's material attributes."""
     import xarray as xr
 
+    material = material or Material()
     drops = sorted(drops, key=lambda d: d[0])
-    runs = [drop_check(r, z, alphas, spec, newton, settings, film_height) for _, r, z in drops]
+    runs = [drop_check(r, z, alphas, spec, newton, settings, film_height, material) for _, r, z in drops]
     h0 = np.array([d[0] for d in drops], float)
     D, one, lc = ("h0_over_lc", "alpha"), "1", "in units of the capillary length l_c"
 
@@ -134,8 +145,11 @@ def check_dataset(drops, alphas, spec=None, newton=None, settings=None, film_hei
     }
     attrs = {
         "title": "3D check of the axisymmetric cell: lambda(alpha) of the hexagonal unit cell of the drop lattice against the circular one",
-        "source": "NGSolve 3D incompressible neo-Hookean Taylor-Hood P2/P1 on the 30-degree wedge of the hexagonal cell, "
+        "source": f"NGSolve 3D incompressible {material.name} Taylor-Hood P2/P1 on the 30-degree wedge of the hexagonal cell, "
                   "and the axisymmetric model (rtgel.fem) with Taylor-Hood on its default mesh",
+        "formulation": f"3D incompressible {material.name}, Taylor-Hood P2/P1, wall normals held by a penalty, Newton + UMFPACK",
+        "formulation_axi": runs[0]["formulation_axi"],
+        **material.attrs(),
         "stretch_definition": STRETCH_DEFINITION,
         "length_unit": "capillary length l_c",
         "stress_unit": "shear modulus G",

@@ -6,6 +6,7 @@ from rtgel.config import (
     check_config,
     drop_sets,
     experiment_params,
+    fem3d_params,
     fem_vs_model_sets,
     fit_experiment,
     hair_sets,

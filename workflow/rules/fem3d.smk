@@ -11,7 +11,7 @@ rule fem3d_axisymmetry:
     log:
         f"{LOGS}/fem3d_axisymmetry.log",
     params:
-        fem3d=without_threads("fem3d"),
+        fem3d=fem3d_params(config),  # with its elastic law: fem3d.material, or fem.material
         shapes=shape_settings(),
     threads: config["fem3d"]["threads"]
     resources:

@@ -21,6 +21,16 @@ $defs:
     pattern: "^[A-Za-z0-9][A-Za-z0-9_-]{0,63}$"
     description: "a name that becomes a file name: ASCII letters, digits, _ and -, starting with a letter or digit, at most 64 characters"
   fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "a number in (0, 1)"}
+  # An elastic law (rtgel.fem.material): fem.material, and fem3d.material of the 3D check.
+  material:
+    type: object
+    additionalProperties: false
+    required: [law]
+    description: "elastic law (rtgel.fem.material); c2_ratio for mooney_rivlin only, J_m for gent only (checked in rtgel.config)"
+    properties:
+      law: {enum: [neo_hookean, mooney_rivlin, gent]}
+      c2_ratio: {type: number, minimum: 0, exclusiveMaximum: 1, description: "Mooney-Rivlin C2/(C1 + C2), in [0, 1)"}
+      J_m: {type: number, exclusiveMinimum: 0, description: "Gent limit of I1 - 3, > 0 and finite"}
 
 properties:
   melts:
@@ -221,16 +231,7 @@ properties:
         type: boolean
         default: true
         description: static condensation of the element-local dofs (p2bubble_p1disc; Taylor-Hood has none)
-      material:
-        type: object
-        default: {law: neo_hookean}
-        additionalProperties: false
-        required: [law]
-        description: "elastic law (rtgel.fem.material); c2_ratio for mooney_rivlin only, J_m for gent only (checked in rtgel.config)"
-        properties:
-          law: {enum: [neo_hookean, mooney_rivlin, gent]}
-          c2_ratio: {type: number, minimum: 0, exclusiveMaximum: 1, description: "Mooney-Rivlin C2/(C1 + C2), in [0, 1)"}
-          J_m: {type: number, exclusiveMinimum: 0, description: "Gent limit of I1 - 3, > 0 and finite"}
+      material: {$ref: "#/$defs/material", default: {law: neo_hookean}}
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
       save_alpha:
@@ -327,6 +328,8 @@ properties:
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
       film_height: {$ref: "#/$defs/positive"}
+      # no default: absent, the 3D check runs fem.material's law (rtgel.config.fem3d_material_section)
+      material: {$ref: "#/$defs/material", description: "the 3D check's elastic law (absent - fem.material's)"}
       mesh:
         type: object
         description: overrides of rtgel.fem3d.wedge.WedgeSpec (empty - its defaults)
