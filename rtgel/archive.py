@@ -9,7 +9,8 @@ no file name, and nothing inside records when the archive was made.
 
 Verification recomputes every checksum and checks the manifest against the members, so a modified,
 truncated, removed or foreign member is named. A result set (an archive, verified first, or a
-results folder) loads as one xarray Dataset per file; rtgel.compare compares two of them.
+results folder) opens as its datasets' names, each read as an xarray Dataset when it is looked up
+(one at a time: rtgel.compare compares two result sets pair by pair), or loads as all of them at once.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ import re
 import subprocess
 import tarfile
 import zlib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
@@ -51,7 +53,8 @@ MAX_MANIFEST_BYTES = 16 << 20
 #: Deepest nesting of JSON arrays and objects in a manifest (the format has 3 levels).
 MAX_MANIFEST_DEPTH = 8
 #: Largest member `compare` loads as a dataset: each is read into memory whole (NetCDF from memory,
-#: CSV by pandas), so this bounds the memory per member. The workflow's largest dataset is ~1.3 MB.
+#: CSV by pandas), so this bounds the memory per member, and `compare` holds one dataset per side at a
+#: time (DatasetReader). The workflow's largest dataset is ~1.3 MB.
 MAX_DATASET_BYTES = 256 << 20
 #: Longest file name (bytes) most file systems take, less the temporary suffix of an atomic write.
 MAX_NAME_BYTES = 255 - 24
@@ -437,11 +440,26 @@ def verify_archive(path) -> Verification:
 
 @dataclass
 class ResultSet:
-    """The datasets of one run, keyed by their path relative to results/, e.g. 'shapes/shapes.nc'."""
+    """The datasets of one run, keyed by their path relative to results/, e.g. 'shapes/shapes.nc'.
+
+    `datasets` maps each key to its xarray Dataset: a dict of loaded datasets (load_result_set), or the
+    DatasetReader of open_result_set, which reads a dataset from its file or archive member at each
+    lookup and keeps none. A ResultSet is a context manager: leaving it closes an open archive.
+    """
 
     label: str
-    datasets: dict  # key -> xarray.Dataset
+    datasets: Mapping  # key -> xarray.Dataset
     manifest: dict | None = None
+
+    def close(self) -> None:
+        if isinstance(self.datasets, DatasetReader):
+            self.datasets.close()
+
+    def __enter__(self) -> "ResultSet":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
 
 def _csv_dataset(data: bytes):
@@ -484,23 +502,131 @@ def _check_dataset_size(where, size: int) -> None:
                            "(rtgel.archive.MAX_DATASET_BYTES): no dataset of this workflow is that large")
 
 
-def load_result_set(source) -> ResultSet:
-    """The datasets of an archive (verified first) or of a results folder (or a folder holding results/)."""
+class DatasetReader(Mapping):
+    """The datasets of a results folder or an archive by key, in the order of the folder's listing or
+    the archive's members, each read from its source when it is looked up and kept by no one but the
+    caller: memory holds the datasets the caller holds, and `compare` holds one per side.
+
+    A lookup checks the dataset's size (its file's, or its member's header) against MAX_DATASET_BYTES,
+    reads its bytes, decodes them and drops them; every error names the file or member (ArchiveError).
+    """
+
+    def __init__(self, keys):
+        self._keys = list(keys)
+        self._known = set(self._keys)
+
+    def __iter__(self):
+        return iter(self._keys)
+
+    def __len__(self) -> int:
+        return len(self._keys)
+
+    def __contains__(self, key) -> bool:
+        return key in self._known
+
+    def __getitem__(self, key):
+        if key not in self._known:
+            raise KeyError(key)
+        self._check_size(key)
+        try:
+            # the bytes live until _load returns: the decoded Dataset holds its own arrays
+            return _load(key, self._bytes(key))
+        except Exception as exc:  # noqa: BLE001 - name the file, whatever the reader says
+            raise ArchiveError(f"{self._unreadable(key)}: {exc}") from exc
+
+    def check_readable(self) -> None:
+        """Read every dataset in order, one at a time, and drop it: the first that cannot be read raises."""
+        for key in self._keys:
+            self[key]
+
+    def close(self) -> None:
+        """Release what reading holds open (an archive's stream); nothing for a folder."""
+
+    def _check_size(self, key) -> None:
+        raise NotImplementedError
+
+    def _bytes(self, key) -> bytes:
+        raise NotImplementedError
+
+    def _unreadable(self, key) -> str:
+        raise NotImplementedError
+
+
+class _FolderDatasets(DatasetReader):
+    """The datasets of a results folder: `files` maps each key to its path."""
+
+    def __init__(self, files: dict[str, Path]):
+        super().__init__(files)
+        self._files = files
+
+    def _check_size(self, key) -> None:
+        _check_dataset_size(self._files[key], self._files[key].stat().st_size)
+
+    def _bytes(self, key) -> bytes:
+        return self._files[key].read_bytes()
+
+    def _unreadable(self, key) -> str:
+        return f"{self._files[key]}: cannot be read as a dataset"
+
+
+class _ArchiveDatasets(DatasetReader):
+    """The dataset members of a verified archive (`names`: results/<key>, in the archive's order).
+
+    The archive stays open between lookups and is read forward, member by member: looking the
+    datasets up in the archive's order (which is sorted, as write_archive writes it) decompresses it
+    once. A member behind the current position is found again through its recorded header (the gzip
+    stream is read again from its start).
+    """
+
+    def __init__(self, path: Path, names: list[str]):
+        prefix = RESULTS_PREFIX + "/"
+        super().__init__(name[len(prefix) :] for name in names)
+        self._path = path
+        self._names = {name[len(prefix) :]: name for name in names}
+        self._tar: tarfile.TarFile | None = None
+        self._headers: dict[str, tarfile.TarInfo] = {}  # the members passed so far, by name
+
+    def _member(self, name: str) -> tarfile.TarInfo:
+        if self._tar is None:
+            self._tar = tarfile.open(self._path, mode="r:gz")
+        while name not in self._headers:
+            member = self._tar.next()
+            if member is None:
+                raise ArchiveError(f"{self._path}: member {name} is no longer in the archive (changed since it was verified)")
+            self._headers[member.name] = member
+        return self._headers[name]
+
+    def _check_size(self, key) -> None:
+        name = self._names[key]
+        _check_dataset_size(f"{self._path}: member {name}", self._member(name).size)
+
+    def _bytes(self, key) -> bytes:
+        return self._tar.extractfile(self._member(self._names[key])).read()
+
+    def _unreadable(self, key) -> str:
+        return f"{self._path}: member {self._names[key]} cannot be read as a dataset"
+
+    def close(self) -> None:
+        if self._tar is not None:
+            self._tar.close()
+            self._tar = None
+            self._headers = {}
+
+
+def open_result_set(source) -> ResultSet:
+    """An archive (verified first) or a results folder (or a folder holding results/) as a ResultSet whose
+    datasets are read one at a time, at each lookup (DatasetReader); close it (or use it in `with`)."""
     source = Path(source)
     if source.is_dir():
         root = source / RESULTS_PREFIX if (source / RESULTS_PREFIX).is_dir() else source
-        datasets = {}
+        files = {}
         for p in sorted(root.rglob("*")):
             rel = p.relative_to(root).as_posix()
             if p.is_file() and is_dataset_path(rel):
-                _check_dataset_size(p, p.stat().st_size)
-                try:
-                    datasets[rel] = _load(rel, p.read_bytes())
-                except Exception as exc:  # noqa: BLE001 - name the file, whatever the reader says
-                    raise ArchiveError(f"{p}: cannot be read as a dataset: {exc}") from exc
-        if not datasets:
+                files[rel] = p
+        if not files:
             raise ArchiveError(f"{source}: no datasets (*.nc, *.csv) found under {root}")
-        return ResultSet(str(source), datasets)
+        return ResultSet(str(source), _FolderDatasets(files))
     if not source.exists():
         raise ArchiveError(f"{source}: no such archive or folder")
     try:
@@ -510,17 +636,15 @@ def load_result_set(source) -> ResultSet:
     check = verify_archive(source)
     if not check.ok:
         raise ArchiveError(check.summary())
-    datasets = {}
     prefix = RESULTS_PREFIX + "/"
-    with tarfile.open(source, mode="r:gz") as tar:
-        for member in tar:
-            if member.name.startswith(prefix) and is_dataset_path(member.name[len(prefix) :]):
-                rel = member.name[len(prefix) :]
-                _check_dataset_size(f"{source}: member {member.name}", member.size)
-                try:
-                    datasets[rel] = _load(rel, tar.extractfile(member).read())
-                except Exception as exc:  # noqa: BLE001
-                    raise ArchiveError(f"{source}: member {member.name} cannot be read as a dataset: {exc}") from exc
-    if not datasets:
+    names = [name for name in check.members if name.startswith(prefix) and is_dataset_path(name[len(prefix) :])]
+    if not names:
         raise ArchiveError(f"{source}: no datasets (*.nc, *.csv) under {prefix} in the archive")
-    return ResultSet(str(source), datasets, check.manifest)
+    return ResultSet(str(source), _ArchiveDatasets(source, names), check.manifest)
+
+
+def load_result_set(source) -> ResultSet:
+    """The datasets of an archive (verified first) or of a results folder, all read into memory (a dict,
+    in the folder's or archive's order); open_result_set reads them one at a time instead."""
+    with open_result_set(source) as opened:
+        return ResultSet(opened.label, {key: opened.datasets[key] for key in opened.datasets}, opened.manifest)

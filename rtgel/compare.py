@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .archive import ResultSet, load_result_set
+from .archive import ResultSet, open_result_set
 
 #: Default tolerances of `compare`: |a - b| <= atol + rtol * max(|a|, |b|).
 DEFAULT_RTOL = 1e-6
@@ -235,28 +235,41 @@ def _variables(ds) -> list[str]:
 
 
 def compare_result_sets(a: ResultSet, b: ResultSet, tol: Tolerances) -> list[Row]:
-    """One Row per variable of every dataset, and one per dataset or variable found on one side only."""
+    """One Row per variable of every dataset, and one per dataset or variable found on one side only.
+
+    The datasets are looked up one pair at a time and let go once compared: with result sets from
+    rtgel.archive.open_result_set, memory holds at most one dataset per side. A dataset found on one
+    side only is read too (and dropped): one that cannot be read is an error, not a row.
+    """
     rows = []
     for key in sorted(set(a.datasets) | set(b.datasets)):
         if key not in b.datasets:
+            a.datasets[key]  # noqa: B018 - read and dropped
             rows.append(Row(key, "*", "only in A"))
             continue
         if key not in a.datasets:
+            b.datasets[key]  # noqa: B018 - read and dropped
             rows.append(Row(key, "*", "only in B"))
             continue
-        da, db = a.datasets[key], b.datasets[key]
-        va, vb = _variables(da), _variables(db)
-        for name in sorted(set(va) | set(vb)):
-            if name not in vb:
-                rows.append(Row(key, name, "only in A"))
-            elif name not in va:
-                rows.append(Row(key, name, "only in B"))
-            else:
-                rows.append(compare_variable(key, name, da[name], db[name], tol))
-        for name in sorted(set(da.variables) & set(db.variables)):  # index coordinates too
-            meta = compare_metadata(key, name, da[name], db[name])
-            if meta is not None:
-                rows.append(meta)
+        rows.extend(_compare_datasets(key, a.datasets[key], b.datasets[key], tol))
+    return rows
+
+
+def _compare_datasets(key: str, da, db, tol: Tolerances) -> list[Row]:
+    """The rows of one pair of datasets (the rows keep no reference to them)."""
+    rows = []
+    va, vb = _variables(da), _variables(db)
+    for name in sorted(set(va) | set(vb)):
+        if name not in vb:
+            rows.append(Row(key, name, "only in A"))
+        elif name not in va:
+            rows.append(Row(key, name, "only in B"))
+        else:
+            rows.append(compare_variable(key, name, da[name], db[name], tol))
+    for name in sorted(set(da.variables) & set(db.variables)):  # index coordinates too
+        meta = compare_metadata(key, name, da[name], db[name])
+        if meta is not None:
+            rows.append(meta)
     return rows
 
 
@@ -314,8 +327,25 @@ def format_markdown(a: ResultSet, b: ResultSet, rows: list[Row], tol: Tolerances
 
 
 def compare(a, b, tol: Tolerances | None = None) -> tuple[list[Row], str, str]:
-    """Compare two archives or results folders: (rows, Markdown report, CSV table)."""
+    """Compare two archives or results folders: (rows, Markdown report, CSV table).
+
+    The datasets are read one pair at a time (open_result_set, compare_result_sets). When the comparison
+    fails, the error is the one reading A whole and then B whole gives: the first dataset of A (in its
+    folder's or archive's order) that cannot be read, else B's verification, else B's first, else the
+    failure itself; so the message does not depend on which pair was being compared.
+    """
     tol = tol or Tolerances()
-    ra, rb = load_result_set(a), load_result_set(b)
-    rows = compare_result_sets(ra, rb, tol)
-    return rows, format_markdown(ra, rb, rows, tol), format_csv(rows)
+    with open_result_set(a) as ra:
+        try:
+            rb = open_result_set(b)
+        except Exception:
+            ra.datasets.check_readable()
+            raise
+        with rb:
+            try:
+                rows = compare_result_sets(ra, rb, tol)
+            except Exception:
+                ra.datasets.check_readable()
+                rb.datasets.check_readable()
+                raise
+        return rows, format_markdown(ra, rb, rows, tol), format_csv(rows)
