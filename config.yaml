@@ -259,6 +259,8 @@ plotting:
     energy_colormap: magma
   axisymmetry_check:              # 3D check of the axisymmetric cell (snakemake all)
     energy_colormap: magma
+  sensitivity:                    # lambda(alpha) under the sensitivity variants (snakemake sensitivity)
+    h0_over_lc: 1.0               # the drop drawn, one of sensitivity.h0_over_lc
 
 # Archive and comparison of result sets (`snakemake archive`, `snakemake compare_reference`,
 # `python -m rtgel verify|compare`).

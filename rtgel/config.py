@@ -104,6 +104,11 @@ def shape_keys(shapes_cfg) -> list[str]:
 WHOLE_OVERRIDES = ("material",)
 
 
+#: Names a sensitivity variant cannot take: the error budget's entries of its own (rtgel.error_budget) and
+#: the sensitivity figure's default curve, compared without case.
+RESERVED_ENTRIES = {"statistical", "eq3", "beta_shapes", "beta_fem", "default"}
+
+
 def sensitivity_variants(cfg) -> list[str]:
     """The names of the sensitivity variants (config.yaml sensitivity.variants), in their order."""
     return [v["name"] for v in cfg["sensitivity"]["variants"]]
@@ -120,6 +125,13 @@ def variant_fem(cfg, name) -> dict:
     sizes), WHOLE_OVERRIDES replaced whole."""
     variant = next(v for v in cfg["sensitivity"]["variants"] if v["name"] == name)
     return _merged(cfg["fem"], variant["fem"])
+
+
+def variant_source(cfg, name) -> str:
+    """What the sensitivity variant `name` changes, as the error budget groups it: the `fem` keys it
+    overrides, e.g. fem.film_height, fem.material (several keys joined by '+')."""
+    variant = next(v for v in cfg["sensitivity"]["variants"] if v["name"] == name)
+    return "+".join(f"fem.{key}" for key in sorted(variant["fem"]))
 
 
 def _merged(base, overrides):
@@ -398,11 +410,19 @@ def _check_sensitivity(cfg, variants_memo=None):
     same = sorted({n for n, f in zip(names, folded) if folded.count(f) > 1})
     if same:
         raise ValueError(f"config: sensitivity.variants: names {same} appear twice or differ only in case (they name result files)")
+    taken = sorted({n for n in names if n.casefold() in RESERVED_ENTRIES})
+    if taken:
+        raise ValueError(f"config: sensitivity.variants: names {taken} are taken by the error budget's own entries "
+                         f"{sorted(RESERVED_ENTRIES)} and the sensitivity figure's default curve: choose others")
     family = set(shape_keys(cfg["shapes"]))
     for k, h0 in enumerate(sens["h0_over_lc"]):
         if f"h{float(h0):g}" not in family:
             raise ValueError(f"config: sensitivity.h0_over_lc[{k}] = {h0} is not one of shapes.h0_over_lc "
                              f"{cfg['shapes']['h0_over_lc']} (the stage reruns drops of the shape family)")
+    shown = cfg["plotting"].get("sensitivity", {}).get("h0_over_lc", 1.0)
+    if f"h{float(shown):g}" not in set(sensitivity_keys(cfg)):
+        raise ValueError(f"config: plotting.sensitivity.h0_over_lc = {shown} is not one of sensitivity.h0_over_lc "
+                         f"{sens['h0_over_lc']} (the figure draws a drop of the stage; default 1.0)")
     merged = [variant_fem(cfg, name) for name in names]
     # the keys each variant overrides, merged (the others passed with the whole config)
     check_sections_strictly([("fem", {key: fem[key] for key in sens["variants"][k]["fem"]}, ("sensitivity", "variants", k, "fem"))

@@ -286,7 +286,7 @@ class PatternFit:
 def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=stats.PAPER_MU, sigma=stats.PAPER_SIGMA,
                 drops=None, cut=stats.DEFAULT_CUT, fem=None, fem_extrapolate=None, level=0.95, bounds=(1e-3, 60.0),
                 model="robust", measurement_error=None, contamination=stats.DEFAULT_CONTAMINATION,
-                error_floor=stats.DEFAULT_ERROR_FLOOR) -> PatternFit:
+                error_floor=stats.DEFAULT_ERROR_FLOOR, with_eq3=True) -> PatternFit:
     """alpha~ (and G, given g_eff) of hair heights y = h/l_c by maximum likelihood (Eq. 4), with Eq. 3 and an FEM surface.
 
     drops: the initial pattern's drop heights h0/l_c. Given, alpha~ is fitted jointly with mu, sigma
@@ -299,6 +299,7 @@ def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=st
     error sigma_m, measurement_error None: estimated on [error_floor, 0.3], and a contamination of weight
     `contamination`, None: estimated; ``stats.fit_alpha_tilde_robust``, docs/physics.md "Observed heights") or
     'exact' (Eq. 4 as the paper has it; measurement_error, contamination, error_floor play no part).
+    with_eq3 False: the FEM surface's fit only (the error budget's refits of other surfaces, rtgel.error_budget).
     """
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, got {model!r}")
@@ -323,8 +324,10 @@ def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=st
             return stats.fit_alpha_tilde_joint(y, drops, cut=cut, level=level, bounds=bounds, transform=transform)
         return stats.fit_alpha_tilde(y, mu=mu, sigma=sigma, cut=cut, level=level, bounds=bounds, transform=transform)
 
-    transforms = {"eq3": stats.Eq3Transform(beta)}
-    fits = {"eq3": fit(transforms["eq3"])}
+    if not with_eq3 and fem is None:
+        raise ValueError("a fit without Eq. 3 needs an FEM surface")
+    transforms = {"eq3": stats.Eq3Transform(beta)} if with_eq3 else {}
+    fits = {"eq3": fit(transforms["eq3"])} if with_eq3 else {}
     if fem is not None:
         extrapolate = None if fem_extrapolate in (None, "none") else fem_extrapolate
         transforms["fem"] = stats.SurfaceTransform(*stats.fem_stretch_table(fem), extrapolate=extrapolate)
@@ -335,6 +338,20 @@ def fit_pattern(y, beta, lc_m, g_eff_m_per_s2=None, rho_kg_per_m3=None, *, mu=st
         rho_kg_per_m3=rho_kg_per_m3, model=model, drops=None if drops is None else np.asarray(drops, float),
         bounds=(float(bounds[0]), float(bounds[1])),
     )
+
+
+def fit_options(cfg, shapes, initial=None) -> dict:
+    """fit_pattern's keyword arguments but the FEM surface, as the fit_G rule fits a pattern: config.yaml's `fit`
+    section, the stability limit of the shapes dataset as the cut (fit.cut_at_stability_limit), and mu, sigma
+    and the drops of the initial fit's dataset (`initial`: the joint fit) or the paper's mu, sigma (None: held fixed)."""
+    cut = float(shapes.attrs["stability_limit_h0_over_lc"]) if cfg["cut_at_stability_limit"] else None
+    if initial is not None:
+        mu, sigma, drops = float(initial["mu"]), float(initial["sigma"]), initial["h0_over_lc"].values
+    else:
+        mu, sigma, drops = stats.PAPER_MU, stats.PAPER_SIGMA, None
+    return dict(mu=mu, sigma=sigma, drops=drops, cut=cut, fem_extrapolate=cfg["fem_extrapolate"], level=cfg["ci_level"],
+                bounds=cfg["alpha_tilde_bounds"], measurement_error=cfg["measurement_error"], contamination=cfg["contamination"],
+                error_floor=cfg["measurement_error_floor"])
 
 
 def hair_fits(name, y, beta, beta_note, mu, sigma, cut, exp, level=0.95, bounds=(1e-3, 60.0), fem=None, fem_extrapolate=None, truth=None, drops=None,
@@ -491,7 +508,7 @@ def no_result_reason(pf: PatternFit, key, withheld=None) -> str | None:
         return None
     if withheld and key in withheld:
         return withheld[key]
-    if key == "fem" and pf.fitted("eq3"):
+    if key == "fem" and ("eq3" not in pf.fits or pf.fitted("eq3")):
         return f"no FEM-surface fit: {_beyond_the_surface(pf)}"
     return estimate_problem(pf, key) or f"no alpha~ within the bounds gives these heights ({_LABELS[key]})"
 

@@ -4,15 +4,15 @@ fit.model (robust | exact) chooses the model whose variables carry the plain nam
 the other model is fitted too and recorded beside it (alpha_tilde_eq3_<model>, ...; rows with their `model`).
 
 Joint fit of alpha~, mu, sigma with the initial drops when fit.initial (or the measurement's initial) is a
-data set; mu, sigma fixed at the paper's values when it is 'paper'. The output's attribute fit_method says which.
+data set (the interval carries the initial fit's error); mu, sigma fixed at the paper's values when it is
+'paper' (rtgel.fits.fit_options). The output's attribute fit_method says which.
 """
 
 import pandas as pd
 
-from rtgel import stats
 from rtgel.datasets import atomic_path, read_dataset, write_dataset
 from rtgel.estimates import require_estimate
-from rtgel.fits import MODELS, fit_pattern, pattern_tables, process_numbers, select_beta
+from rtgel.fits import MODELS, fit_options, fit_pattern, pattern_tables, process_numbers, select_beta
 from rtgel.joblog import job_log
 from rtgel.measurements import MIN_FIT_HEIGHTS, read_heights
 
@@ -23,23 +23,10 @@ cfg = p.fit
 name = snakemake.wildcards.dataset
 lc, g, rho = process_numbers(p.experiment)
 y = read_heights(snakemake.input.heights, lc_m=lc, min_count=MIN_FIT_HEIGHTS, **p.spec)
-cut = float(read_dataset(snakemake.input.shapes).attrs["stability_limit_h0_over_lc"]) if cfg["cut_at_stability_limit"] else None
-# A fitted initial set (a data set, not 'paper'): alpha~ is fitted jointly with mu, sigma on its drops and the
-# hairs (profile likelihood), so the interval carries the initial fit's error. 'paper': mu, sigma held fixed.
-if snakemake.input.initial:
-    ini = read_dataset(snakemake.input.initial[0])
-    mu, sigma = float(ini["mu"]), float(ini["sigma"])
-    drops = ini["h0_over_lc"].values
-else:
-    mu, sigma = stats.PAPER_MU, stats.PAPER_SIGMA
-    drops = None
+initial = read_dataset(snakemake.input.initial[0]) if snakemake.input.initial else None
 beta, note = select_beta(read_dataset(snakemake.input.beta), cfg["beta_source"], cfg["beta_value"])
 fem = read_dataset(snakemake.input.fem[0]) if snakemake.input.fem else None
-options = dict(
-    mu=mu, sigma=sigma, drops=drops, cut=cut, fem=fem, fem_extrapolate=cfg["fem_extrapolate"], level=cfg["ci_level"],
-    bounds=cfg["alpha_tilde_bounds"], measurement_error=cfg["measurement_error"], contamination=cfg["contamination"],
-    error_floor=cfg["measurement_error_floor"],
-)
+options = dict(fit_options(cfg, read_dataset(snakemake.input.shapes), initial), fem=fem)
 fit, *others = (fit_pattern(y, beta, lc, g, rho, model=m, **options) for m in [cfg["model"]] + [m for m in MODELS if m != cfg["model"]])
 require_estimate(fit, snakemake.input.heights)  # no NaN alpha~ or G written as a result
 ds, rows = pattern_tables(name, fit, note, truth=dict(p.truth), compare=others)

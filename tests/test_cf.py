@@ -177,7 +177,7 @@ def test_every_dataset_of_a_run_declares_its_sentinels_and_says_why_a_value_is_m
 
 #: Column names that are labels, codes or counts (no unit to carry).
 LABEL_COLUMNS = {"dataset", "fit", "quantity", "unit", "note", "model", "experiment", "melt", "panel", "curve", "state",
-                 "drop", "point", "status", "valid", "value", "low", "high"}
+                 "drop", "point", "status", "valid", "value", "low", "high", "source", "entry"}
 #: How a numeric column says its unit or scale: a suffix, or a name that is dimensionless by definition.
 UNIT_SUFFIX = re.compile(r"_(m|mm|um|s|rpm|Pa|percent|over_lc|over_G|over_lc_inverse|fraction)$|_over_G_true(_mean|_sd)?$|^n_[a-z_]+$|^(alpha|alpha_tilde|beta)$|^(eq3_)?stretch(_[a-z]+)?$|^pdf_of_\w+$|^(mu|sigma)_log_\w+$")
 

@@ -70,6 +70,13 @@ def test_the_shipped_variants_pass_start_up():
      ["sensitivity.variants[0].name", "pattern"]),
     (lambda c: c["sensitivity"].update(h0_over_lc=[0.7]),
      ["sensitivity.h0_over_lc[0] = 0.7", "shapes.h0_over_lc"]),
+    # names the error budget's own entries and the figure's default curve take
+    (lambda c: c["sensitivity"].update(variants=[{"name": "Statistical", "fem": {"film_height": 0.1}}]),
+     ["sensitivity.variants", "['Statistical']", "taken"]),
+    (lambda c: c["sensitivity"].update(variants=[{"name": "default", "fem": {"film_height": 0.1}}]),
+     ["sensitivity.variants", "['default']", "taken"]),
+    (lambda c: c["plotting"].update(sensitivity={"h0_over_lc": 0.5}),
+     ["plotting.sensitivity.h0_over_lc = 0.5", "sensitivity.h0_over_lc"]),
 ])
 def test_bad_variants_are_refused_at_start_up_naming_the_key(edit, words):
     """A variant is checked as the main fem section is (schema, job sizes, cross-checks), named by
@@ -103,3 +110,42 @@ def test_the_stage_writes_each_variant_family_like_the_main_one(tmp_path, tiny):
     assert 1.0 < lam_gent < lam_main
     dry = run_snakemake(tmp_path, tiny, "-n", "figures")
     assert "sensitivity" not in dry.stdout
+    assert "error_budget" not in dry.stdout
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_the_stage_budgets_every_pattern_and_says_why_an_entry_has_no_number(tmp_path, tiny):
+    """Every hair pattern gets every entry (the statistical interval, the other beta, Eq. 3 against the FEM
+    surface, each variant). The tiny FEM surfaces (alpha <= 2) reach no pattern of the shipped config
+    (alpha~ 1.93 and more: the largest drops need alpha ~ 4), so their entries have no number and say so,
+    while the Eq. 3 entries have one: the statistical interval brackets 0, and beta moves G by
+    beta_fem/beta_shapes - 1 (Eq. 3 sees only beta alpha~, tests/test_error_budget.py)."""
+    import numpy as np
+    import pandas as pd
+
+    from rtgel.datasets import read_dataset
+
+    run_snakemake(tmp_path, tiny, "sensitivity")
+    table = pd.read_csv(tmp_path / "results/sensitivity/error_budget.csv")
+    patterns = [f"synthetic_{p}" for p in tiny["synthetic"]["patterns"]]
+    assert table.dataset.unique().tolist() == patterns
+    for _, rows in table.groupby("dataset"):
+        assert rows.entry.tolist() == ["statistical", "beta_fem", "eq3", "gent_20"]
+        assert rows.source.tolist() == ["statistical", "beta", "eq3_vs_fem", "fem.material"]
+    stat = table[table.entry == "statistical"]
+    assert (stat.delta_G_low_percent < 0).all() and (stat.delta_G_high_percent > 0).all()
+    assert stat.note.str.contains("Eq. 3 fit").all()
+    beta = read_dataset(tmp_path / "results/fits/beta.nc")
+    expected = 100 * (float(beta.beta_fem_ref) / float(beta.beta_shapes_ref) - 1)
+    assert table[table.entry == "beta_fem"].delta_G_low_percent.to_numpy() == pytest.approx(expected, abs=0.05)
+    fem_rows = table[table.entry.isin(["eq3", "gent_20"])]
+    assert fem_rows.delta_G_low_percent.isna().all()
+    assert fem_rows.note.str.match(r"no (result|reference): no FEM-surface fit: the pattern needs the FEM surface beyond").all()
+    ds = read_dataset(tmp_path / "results/sensitivity/error_budget.nc")
+    assert ds.pattern.values.tolist() == patterns
+    assert np.array_equal(np.isnan(ds.delta_G_low_percent.values), ds.status.values != 0)  # a G without its reference has no dG/G
+    curves = pd.read_csv(tmp_path / "results/figures/sensitivity.csv")
+    assert curves.curve.unique().tolist() == ["default", "gent_20"]
+    bars = pd.read_csv(tmp_path / "results/figures/error_budget.csv")
+    assert set(bars.source) == {"statistical", "beta"}

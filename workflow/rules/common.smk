@@ -18,6 +18,7 @@ from rtgel.config import (
     stretched_drops_params,
     user_measurements,
     variant_fem,
+    variant_source,
 )
 
 # Paths, relative to the working folder (REPORT: the figure captions, relative to the rule files).

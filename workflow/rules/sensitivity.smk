@@ -54,10 +54,85 @@ rule sensitivity_collect:
         "../../scripts/fem_collect.py"
 
 
-# The families, and the per-drop curves, named here so that the archive (dataset_targets) holds every
-# dataset of the stage.
+def variant_families(wildcards=None):
+    return expand(
+        f"{SENSITIVITY}/lambda_alpha_{{variant}}.nc",
+        variant=sensitivity_variants(config),
+    )
+
+
+# The error budget of one hair pattern (rtgel.error_budget): G refitted as fit_G fits it, with each
+# variant's FEM surface, the other beta and Eq. 3 against the FEM surface, beside its statistical interval.
+rule error_budget_pattern:
+    input:
+        heights=heights_input,
+        shapes=SHAPES,
+        beta=f"{FITS}/beta.nc",
+        initial=initial_fit_input,
+        fem=fem_input,
+        variants=variant_families,
+    output:
+        f"{SENSITIVITY}/budget/{{dataset}}.csv",
+    log:
+        f"{LOGS}/sensitivity/error_budget_{{dataset}}.log",
+    params:
+        spec=spec_param,
+        experiment=experiment_param,
+        fit=config["fit"],
+        variants=[(v, variant_source(config, v)) for v in sensitivity_variants(config)],
+        h0_over_lc=config["sensitivity"]["h0_over_lc"],
+        data=heights_checksum,
+    script:
+        "../../scripts/error_budget_pattern.py"
+
+
+rule error_budget:
+    input:
+        expand(f"{SENSITIVITY}/budget/{{dataset}}.csv", dataset=hair_sets(config)),
+    output:
+        csv=f"{SENSITIVITY}/error_budget.csv",
+        nc=f"{SENSITIVITY}/error_budget.nc",
+    log:
+        f"{LOGS}/sensitivity/error_budget.log",
+    script:
+        "../../scripts/error_budget.py"
+
+
+rule figure_error_budget:
+    input:
+        budget=f"{SENSITIVITY}/error_budget.nc",
+    output:
+        **figure_outputs("error_budget"),
+    log:
+        f"{LOGS}/figure_error_budget.log",
+    params:
+        plotting=figure_plotting("error_budget"),
+    script:
+        "../../scripts/figure_error_budget.py"
+
+
+rule figure_sensitivity:
+    input:
+        fem=FEM_DATASET,
+        variants=variant_families,
+    output:
+        **figure_outputs("sensitivity"),
+    log:
+        f"{LOGS}/figure_sensitivity.log",
+    params:
+        plotting=figure_plotting("sensitivity"),
+        variants=sensitivity_variants(config),
+    script:
+        "../../scripts/figure_sensitivity.py"
+
+
+# The families, the per-drop curves, the budget and its figures, named here so that the archive
+# (dataset_targets) holds every dataset of the stage.
 rule sensitivity:
     input:
+        f"{SENSITIVITY}/error_budget.csv",
+        f"{SENSITIVITY}/error_budget.nc",
+        expand(f"{FIGURES}/{{name}}.{{ext}}", name=["error_budget", "sensitivity"], ext=["pdf", "png"]),
         expand(
             f"{SENSITIVITY}/lambda_alpha_{{variant}}.nc",
             variant=sensitivity_variants(config),

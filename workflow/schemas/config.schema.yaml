@@ -437,6 +437,11 @@ properties:
         additionalProperties: false
         properties:
           energy_colormap: {type: string}
+      sensitivity:
+        type: object
+        additionalProperties: false
+        properties:
+          h0_over_lc: {$ref: "#/$defs/positive", description: "the drop drawn, one of sensitivity.h0_over_lc (default 1.0)"}
 
   archive:
     type: object
