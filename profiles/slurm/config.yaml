@@ -26,6 +26,8 @@ set-resources:
   sensitivity_fem:        # the FEM job of one drop under one sensitivity variant: as fem (the same mesh
     runtime: 30           # and solver; a variant that refines fem.mesh needs more, in proportion to the dofs)
     mem_mb: 1000
+  # error_budget_pattern (the refits of one pattern, 2-5 CPU s, 210 MB) and the budget's figures take the
+  # default resources above
   fem3d_axisymmetry:      # the 3D check (snakemake all): ~9 CPU min at the default 3D mesh (28-35k dofs),
     runtime: 60           # UMFPACK's fill-in grows about as dofs^2.5 (docs/physics.md#the-hexagonal-cell-in-3d)
     mem_mb: 4000
