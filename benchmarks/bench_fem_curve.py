@@ -28,7 +28,7 @@ import ngsolve as ng  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-from rtgel.config import axis_penalty_from_config, settings_from_config  # noqa: E402
+from rtgel.config import axis_penalty_from_config, material_from_config, settings_from_config  # noqa: E402
 from rtgel.fem.adapt import Refiner, adapt_from_config  # noqa: E402
 from rtgel.fem.cell import CELL_RADIUS, build_cell  # noqa: E402
 from rtgel.fem.continuation import continuation  # noqa: E402
@@ -66,7 +66,9 @@ def time_curve(drop, alphas, cfg, element, condense, repeat, adapt=False):
         w0, c0 = time.perf_counter(), time.process_time()
         with ng.TaskManager():
             cell = build_cell(drop.r, drop.z, cfg["film_height"], cfg.get("cell_radius", CELL_RADIUS), spec)
-            problem = NeoHookeanCell(cell, newton, element, condense, axis_penalty_from_config(cfg))
+            # the job's law and axis penalty, by keyword (the penalty is not the law's positional slot)
+            problem = NeoHookeanCell(cell, newton, element, condense, material=material_from_config(cfg),
+                                     axis_penalty=axis_penalty_from_config(cfg))
             w1, c1 = time.perf_counter(), time.process_time()
             curve = continuation(problem, alphas, cont, refiner=refiner)
         w2, c2 = time.perf_counter(), time.process_time()
