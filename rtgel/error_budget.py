@@ -227,16 +227,18 @@ def budget_dataset(table):
                                   "flag_meanings": " ".join(STATUS_MEANINGS.values())}),
         "valid_points": (dims, valid, {"units": "1", "long_name": "whether the entry's FEM fits used only valid points of their surfaces",
                                        "flag_values": np.array(list(POINTS_MEANINGS), np.int8), "flag_meanings": " ".join(POINTS_MEANINGS.values())}),
-        "note": (dims, note, {"units": "1", "long_name": "what the entry compares, or why it has no number"}),
+        "note": (dims, note.astype(object), {"units": "1", "long_name": "what the entry compares, or why it has no number"}),
     }
-    coords = {
-        "pattern": ("pattern", np.array(patterns, dtype=str), {"units": "1", "long_name": "hair pattern (data set of the fit_G rule)"}),
-        "entry": ("entry", np.array(entries, dtype=str), {"units": "1", "long_name": "the changed choice: a sensitivity variant, beta_<source>, eq3 or statistical"}),
-        "source": ("entry", np.array(sources.to_numpy(), dtype=str), {"units": "1", "long_name": "what the entry changes (the tornado chart's bars)"}),
-    }
+    # the labels as data variables along dimensions without coordinates (CF checkers refuse text-valued
+    # coordinate variables), as the instability dataset's melt_name
+    data.update({
+        "pattern_name": ("pattern", np.array(patterns, dtype=object), {"units": "1", "long_name": "hair pattern (data set of the fit_G rule)"}),
+        "entry_name": ("entry", np.array(entries, dtype=object), {"units": "1", "long_name": "the changed choice: a sensitivity variant, beta_<source>, eq3 or statistical"}),
+        "source": ("entry", np.array(sources.to_numpy(), dtype=object), {"units": "1", "long_name": "what the entry changes (the tornado chart's bars)"}),
+    })
     attrs = {"title": "Error budget of the shear modulus G of each hair pattern (beyond the paper)",
              "source": "refits of the hair-height likelihood (paper Eq. 4) under the sensitivity variants' FEM surfaces, the other beta "
                        "and Eq. 3 against the FEM surface (rtgel.error_budget, docs/physics.md#error-budget)"}
     if any(str(p).startswith("synthetic_") for p in patterns):
         attrs["synthetic"] = "true: the synthetic patterns are generated from the paper's parameters, not measured"
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+    return xr.Dataset(data, attrs=attrs)

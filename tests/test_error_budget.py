@@ -124,8 +124,8 @@ def test_the_budget_dataset_says_why_each_value_is_missing_and_reads_back(tmp_pa
     ds = budget_dataset(rows)
     write_dataset(ds, tmp_path / "budget.nc", rule="test")
     back = read_dataset(tmp_path / "budget.nc")
-    assert back.pattern.values.tolist() == ["synthetic_test", "synthetic_other"]
-    assert back.entry.values.tolist() == ["statistical", "beta_fem", "eq3", "short"]
+    assert back.pattern_name.values.tolist() == ["synthetic_test", "synthetic_other"]
+    assert back.entry_name.values.tolist() == ["statistical", "beta_fem", "eq3", "short"]
     status = back.status.values
     assert np.array_equal(np.isnan(back.delta_G_low_percent.values), status != 0)
     assert back.delta_G_low_percent.attrs["ancillary_variables"] == "status"

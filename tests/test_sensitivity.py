@@ -143,7 +143,7 @@ def test_the_stage_budgets_every_pattern_and_says_why_an_entry_has_no_number(tmp
     assert fem_rows.delta_G_low_percent.isna().all()
     assert fem_rows.note.str.match(r"no (result|reference): no FEM-surface fit: the pattern needs the FEM surface beyond").all()
     ds = read_dataset(tmp_path / "results/sensitivity/error_budget.nc")
-    assert ds.pattern.values.tolist() == patterns
+    assert ds.pattern_name.values.tolist() == patterns
     assert np.array_equal(np.isnan(ds.delta_G_low_percent.values), ds.status.values != 0)  # a G without its reference has no dG/G
     curves = pd.read_csv(tmp_path / "results/figures/sensitivity.csv")
     assert curves.curve.unique().tolist() == ["default", "gent_20"]

@@ -27,10 +27,10 @@ def figure_data(ds: xr.Dataset, plotting: dict) -> FigureData:
     """The bars of every pattern, largest first (table: dataset, source, low and high percent). Drawn:
     per pattern, the sources that have no number."""
     rows, missing = [], {}
-    for pattern in ds.pattern.values:
-        one = ds.sel(pattern=pattern)
+    for i, pattern in enumerate(ds.pattern_name.values):
+        one = ds.isel(pattern=i)
         entries = [Entry(str(pattern), str(s), str(e), np.nan, np.nan, float(lo), float(hi), 0, "")
-                   for s, e, lo, hi in zip(one.source.values, one.entry.values, one.delta_G_low_percent.values, one.delta_G_high_percent.values)]
+                   for s, e, lo, hi in zip(one.source.values, one.entry_name.values, one.delta_G_low_percent.values, one.delta_G_high_percent.values)]
         bars = tornado_bars(entries)
         rows += [{"dataset": str(pattern), "source": s, "delta_G_low_percent": lo, "delta_G_high_percent": hi} for s, lo, hi in bars]
         missing[str(pattern)] = sorted({e.source for e in entries} - {b[0] for b in bars})
