@@ -404,3 +404,17 @@ def test_the_3d_check_takes_its_own_elastic_law_or_else_that_of_fem():
     cfg = tiny_config()
     start_up(cfg)
     assert fem3d_check_settings(fem3d_params(cfg))["material"] == Material()  # the shipped default: neo-Hookean
+
+
+def test_a_measurement_that_is_its_own_jobs_output_is_refused(tmp_path, monkeypatch):
+    """Principle 2 (no output over an input): results/fits/G_<name>.csv is what fit_G writes for the measurement
+    <name>. Declared as that measurement's path it passed the start-up, and the run deleted it (Snakemake removes a
+    job's outputs before it runs) and then failed on the missing file. Refused before any job, naming the path."""
+    monkeypatch.chdir(tmp_path)
+    table = tmp_path / "results" / "fits" / "G_mine.csv"
+    table.parent.mkdir(parents=True)
+    table.write_text("h_over_lc\n" + "".join(f"{1.0 + 0.05 * i}\n" for i in range(40)))
+    cfg = tiny_config()
+    cfg["measurements"] = [{"name": "mine", "path": "results/fits/G_mine.csv", "kind": "hairs", "experiment": "fig1_vps8"}]
+    msg = refusal(cfg)
+    assert "measurements" in msg and "results/fits/G_mine.csv" in msg and table.exists(), msg

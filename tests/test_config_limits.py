@@ -459,3 +459,47 @@ def test_a_config_json_would_not_give_back_is_not_remembered(tmp_path):
         apply_schema(cfg, memo=memo)
         assert not memo.exists()
         assert type(_get(cfg, path)) is OrderedDict
+
+
+# ------------------------------------------------------------------ sizes and messages the checks above leave out
+
+
+@pytest.mark.parametrize("edit, key", [
+    # 10^9 hairs per pattern: the eq3_bias job asks numpy for 7.45 GiB (8 bytes a height) and dies with a
+    # MemoryError that names no key; 10^9 seeds are 10^9 fits of ~0.45 s each (config.yaml's comment)
+    (lambda c: c["eq3_bias"].update(n=[10**9]), "eq3_bias.n"),
+    (lambda c: c["eq3_bias"].update(seeds=10**9), "eq3_bias.seeds"),
+    (lambda c: c["eq3_bias"].update(n_alpha_tilde=10**9), "eq3_bias.n_alpha_tilde"),
+])
+def test_the_eq3_bias_study_s_size_is_refused_by_key(edit, key):
+    """The study's patterns (n hairs each, n_alpha_tilde x seeds of them per n) set its job's memory and time
+    as synthetic.patterns.<name>.n sets synthetic_data's: refused at start-up by the key, with the estimate."""
+    cfg = tiny_config()
+    edit(cfg)
+    msg = refusal(cfg)
+    assert key in msg and "about" in msg, msg[:1000]
+
+
+@pytest.mark.parametrize("path", [
+    ("plotting", "colormap"),
+    ("plotting", "drop_to_hair", "fill_color"),
+    ("figures", "drop_to_hair", "G_from"),
+    ("fit", "initial"),
+    ("figures", "stretching", "experiment"),
+    ("experiments", "fig1_vps8", "melt"),
+])
+def test_every_cross_check_message_is_bounded_whatever_the_value(path):
+    """As test_every_config_message_is_bounded_whatever_the_value, for the checks after the schema (colours,
+    colormaps and cross-references): a 50000-character string is named by its key and quoted shortened."""
+    msg = refusal(_set(tiny_config(), path, "x" * 50000))
+    assert ".".join(path) in msg and len(msg) < 4 * MAX_QUOTED + 300, (len(msg), msg[:300])
+
+
+@pytest.mark.parametrize("key, value", [("rho_kg_per_m3", 1e308), ("gamma_N_per_m", 1e-308)])
+def test_a_melt_property_out_of_any_real_process_is_refused_by_key(key, value):
+    """The CLI refuses --rho 1e308 and --gamma 1e-308 (rtgel.ranges: [1, 1e5] kg/m^3, [1e-4, 10] N/m); the same
+    values in a melt enter every fit of its experiments (l_c, g_eff) and must stop the start-up, not the fit_G job."""
+    cfg = tiny_config()
+    cfg["melts"]["VPS-8"][key] = value
+    msg = refusal(cfg)
+    assert f"melts.VPS-8.{key}" in msg, msg[:1000]

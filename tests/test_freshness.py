@@ -217,3 +217,20 @@ def test_a_truncated_table_is_remade_before_the_rule_that_reads_it(tmp_path, tin
     assert "removed results/fits/beta.csv: truncated" in rerun.stderr, rerun.stderr[-3000:]
     assert file_damage(table) is None
     pd.testing.assert_frame_equal(pd.read_csv(tmp_path / target), before, rtol=1e-9)
+
+
+@pytest.mark.slow
+def test_a_truncated_curve_is_remade_when_nothing_after_it_is_out_of_date(tmp_path, tiny):
+    """The start-up says of a truncated curve 'its job makes it again'. With lambda_alpha.nc (which reads it) up
+    to date, Snakemake does not remake a missing intermediate, so the curve stayed missing after a plain run that
+    said 'Nothing to be done'. Checked against the first run's curve (the same solve; tolerance for rounding)."""
+    target = "results/fem/lambda_alpha.nc"
+    run_snakemake(tmp_path, tiny, target)
+    curve = tmp_path / "results/fem/curves/h0.5.nc"
+    before = read_dataset(curve)
+    data = curve.read_bytes()
+    curve.write_bytes(data[: len(data) // 2])
+    rerun = run_snakemake(tmp_path, tiny, target)
+    assert "removed results/fem/curves/h0.5.nc: truncated" in rerun.stderr
+    assert curve.exists() and dataset_damage(curve) is None, (rerun.stdout + rerun.stderr)[-2000:]
+    np.testing.assert_allclose(read_dataset(curve)["stretch"].values, before["stretch"].values, rtol=1e-9, equal_nan=True)
