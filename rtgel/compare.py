@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .archive import ResultSet, open_result_set
+from .ranges import RELATIVE_TOLERANCE
 
 #: Default tolerances of `compare`: |a - b| <= atol + rtol * max(|a|, |b|).
 DEFAULT_RTOL = 1e-6
@@ -40,6 +41,15 @@ def check_tolerance(value, name: str) -> float:
     return number
 
 
+def check_relative_tolerance(value, name: str) -> float:
+    """`value` as a relative tolerance: a tolerance below 1 (rtgel.ranges.RELATIVE_TOLERANCE; ValueError naming `name`)."""
+    number = check_tolerance(value, name)
+    problem = RELATIVE_TOLERANCE.problem(number, shown=repr(value))
+    if problem is not None:
+        raise ValueError(f"{name}: a relative tolerance {problem}")
+    return number
+
+
 @dataclass
 class Tolerances:
     """|a - b| <= atol + rtol * max(|a|, |b|) passes; `variables` overrides per variable.
@@ -54,7 +64,7 @@ class Tolerances:
     source: str = "archive.compare"
 
     def __post_init__(self):
-        self.rtol = check_tolerance(self.rtol, f"{self.source}.rtol")
+        self.rtol = check_relative_tolerance(self.rtol, f"{self.source}.rtol")
         self.atol = check_tolerance(self.atol, f"{self.source}.atol")
         if not isinstance(self.variables, dict):
             raise ValueError(f"{self.source}.variables: must map variable names to {{rtol, atol}}, got {self.variables!r}")
@@ -63,7 +73,8 @@ class Tolerances:
             where = f"{self.source}.variables.{name}"
             if not isinstance(entry, dict) or not entry or set(entry) - {"rtol", "atol"}:
                 raise ValueError(f"{where}: must be a mapping of rtol and/or atol, got {entry!r}")
-            checked[str(name)] = {key: check_tolerance(v, f"{where}.{key}") for key, v in entry.items()}
+            checked[str(name)] = {key: (check_relative_tolerance if key == "rtol" else check_tolerance)(v, f"{where}.{key}")
+                                  for key, v in entry.items()}
         self.variables = checked
 
     @classmethod

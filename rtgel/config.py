@@ -13,7 +13,7 @@ import json
 import os
 
 from .config_limits import MAX_HEIGHTS, MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
-from .config_values import check_sections_strictly, check_values
+from .config_values import bounded_words, check_sections_strictly, check_values, quoted
 from .memo import installation_id, read_memo, write_memo
 
 # The Snakefile imports this module at start-up, which must stay quick (docs/design.md#start-up): the
@@ -288,18 +288,90 @@ def check_config(cfg, colour_memo=None, schema_memo=None) -> None:
     Reads every declared measurement file once. `colour_memo`: see check_colours; `schema_memo`: see
     rtgel.config_values.apply_schema.
     """
-    check_values(cfg, schema_memo)
-    check_job_sizes(cfg)
-    _check_experiments(cfg)
-    _check_synthetic(cfg)
-    _check_measurements(cfg)
-    _check_fit(cfg)
-    _check_job_keys(cfg)
-    _check_fem(cfg)
-    _check_fem3d(cfg)
-    _check_sensitivity(cfg, None if schema_memo is None else os.path.splitext(str(schema_memo))[0] + ".variants.json")
-    _check_figures(cfg)
-    check_colours(cfg["plotting"], colour_memo)
+    try:
+        check_values(cfg, schema_memo)
+        check_job_sizes(cfg)
+        _check_process_values(cfg)
+        _check_experiments(cfg)
+        _check_synthetic(cfg)
+        _check_measurements(cfg)
+        _check_fit(cfg)
+        _check_job_keys(cfg)
+        _check_fem(cfg)
+        _check_fem3d(cfg)
+        _check_sensitivity(cfg, None if schema_memo is None else os.path.splitext(str(schema_memo))[0] + ".variants.json")
+        _check_figures(cfg)
+        _check_archive(cfg)
+        check_colours(cfg["plotting"], colour_memo)
+    except ValueError as exc:
+        # every message names its key; a value it quotes whole (a colour, a cross-reference) is cut short
+        short = bounded_words(str(exc))
+        if short != str(exc):
+            raise ValueError(short) from None
+        raise
+
+
+#: The workflow's output folder (workflow/rules/common.smk RESULTS): its jobs remove and rewrite what lies there.
+RESULTS = "results"
+
+
+def _inside_results(path) -> bool:
+    """True for `path` (relative to the working folder) at or below results/."""
+    from pathlib import Path
+
+    here, results = Path(path).resolve(), Path(RESULTS).resolve()
+    return here == results or results in here.parents
+
+
+def _outside_results(key, path):
+    """An input file a config key names lies outside results/ (ValueError naming the key): a job removes its
+    outputs before it runs, so a measurement kept among them (results/fits/G_<name>.csv) would be deleted."""
+    if _inside_results(path):
+        raise ValueError(f"config: {key} = {quoted(path)} lies inside {RESULTS}/, the workflow's output folder, whose jobs "
+                         "remove and rewrite the files there: keep inputs outside it")
+
+
+def _check_process_values(cfg):
+    """The melts', cylinders' and experiments' values within the ranges the command line takes (rtgel.ranges):
+    they set l_c, g_eff and G of every fit, and an absurd one over- or underflows there."""
+    from .ranges import DENSITY, RADIUS, SPEED, SURFACE_TENSION
+
+    for name, melt in cfg["melts"].items():
+        DENSITY.require(melt["rho_kg_per_m3"], f"config: melts.{name}.rho_kg_per_m3")
+        SURFACE_TENSION.require(melt["gamma_N_per_m"], f"config: melts.{name}.gamma_N_per_m")
+    for k, R in enumerate(cfg["cylinders_R_m"]):
+        RADIUS.require(R, f"config: cylinders_R_m[{k}]")
+    for name, exp in cfg["experiments"].items():
+        RADIUS.require(exp["R_m"], f"config: experiments.{name}.R_m")
+        for key in ("omega1_rpm", "omega2_rpm"):
+            if exp.get(key) is not None:
+                SPEED.require(exp[key], f"config: experiments.{name}.{key}")
+
+
+def _check_archive(cfg):
+    """archive.reference, if set: an archive file or a results folder that exists, outside results/ (the
+    comparison's report is written there), and not the archive this run writes (it would replace it)."""
+    from pathlib import Path
+
+    from .measurements import MeasurementError, require_regular_file
+
+    ref = cfg["archive"]["reference"]
+    if ref is None:
+        return
+    key = "config: archive.reference"
+    own = Path(RESULTS, "archive", f"{cfg['archive']['name']}.tar.gz")
+    if Path(ref).exists() and Path(ref).resolve() == own.resolve():
+        raise ValueError(f"{key} = {quoted(ref)} is the archive this run writes ({own}): the run would replace its own "
+                         "reference; copy it elsewhere first")
+    if Path(ref).is_dir():
+        if _inside_results(ref):
+            raise ValueError(f"{key} = {quoted(ref)} lies inside {RESULTS}/, the folder the comparison's report is written "
+                             "to: compare with a copy kept outside it")
+        return
+    try:
+        require_regular_file(ref, "archive or results folder")
+    except MeasurementError as exc:
+        raise ValueError(f"{key}: {exc}") from None
 
 
 def _check_experiments(cfg):
@@ -340,7 +412,8 @@ def _check_measurements(cfg):
     from .params import Experiment
 
     known = set(drop_sets(cfg)) | {PAPER_INITIAL}
-    for m in cfg["measurements"]:
+    for k, m in enumerate(cfg["measurements"]):
+        _outside_results(f"measurements[{k}].path", m["path"])
         where = f"config: measurements[{m['name']}]"
         if m["experiment"] not in cfg["experiments"]:
             raise ValueError(f"{where}: unknown experiment {m['experiment']!r}")
@@ -481,6 +554,7 @@ def _check_data_file(key, path):
     from .measurements import MAX_FILE_BYTES, MeasurementError, require_regular_file
 
     if path is not None:
+        _outside_results(key, path)
         try:
             require_regular_file(path, "data file", MAX_FILE_BYTES)
         except MeasurementError as exc:

@@ -55,6 +55,8 @@ MAX_SAMPLES = 100_000
 MAX_HEIGHTS = 1_000_000
 #: Most drops of one FEM family or figure (one FEM job or run each).
 MAX_DROPS = 200
+#: Most patterns of the eq3_bias study (two fits of ~0.45 s each: about 75 minutes of CPU at the limit).
+MAX_STUDY_PATTERNS = 10_000
 
 
 def _refuse(key, what, estimate, limit, why):
@@ -137,6 +139,8 @@ def _counts(cfg):
     """(dotted key, value, limit, what it counts) of every count that sets an array's or a job list's size."""
     figs, plotting = cfg["figures"], cfg["plotting"]
     yield "shapes.n_profile_points", cfg["shapes"]["n_profile_points"], MAX_SAMPLES, "points of each profile"
+    for k, n in enumerate(cfg["eq3_bias"]["n"]):
+        yield f"eq3_bias.n[{k}]", n, MAX_HEIGHTS, "hairs of each pattern of the study"
     yield "instability.n_omega1", cfg["instability"]["n_omega1"], MAX_SAMPLES, "speeds of the sweep"
     yield "synthetic.initial.n", cfg["synthetic"]["initial"]["n"], MAX_HEIGHTS, "synthetic drops"
     for name, pattern in cfg["synthetic"]["patterns"].items():
@@ -154,11 +158,23 @@ def _counts(cfg):
                     yield f"plotting.{section}.{k}", v, MAX_SAMPLES, "points or bins of a figure"
 
 
+def _check_eq3_bias(study) -> None:
+    """The eq3_bias study's patterns, len(n) x n_alpha_tilde x seeds, each fitted twice (~0.45 s of CPU in
+    all, docs/physics.md#trust-in-eq-3): refused beyond MAX_STUDY_PATTERNS, naming the larger of the two
+    counts a user sets (n_alpha_tilde or seeds)."""
+    patterns = len(study["n"]) * study["n_alpha_tilde"] * study["seeds"]
+    if patterns > MAX_STUDY_PATTERNS:
+        key = "eq3_bias.seeds" if study["seeds"] >= study["n_alpha_tilde"] else "eq3_bias.n_alpha_tilde"
+        _refuse(key, "a number of fitted patterns (len(n) x n_alpha_tilde x seeds)", patterns, MAX_STUDY_PATTERNS,
+                "each is two fits of ~0.45 s of CPU")
+
+
 def check_job_sizes(cfg) -> None:
     """ValueError naming the first key whose job would be larger than its limit, with the estimate."""
     for key, value, limit, what in _counts(cfg):
         if value > limit:
             _refuse(key, f"a number of {what}", value, limit, "a job's arrays or its list of jobs grow with it")
+    _check_eq3_bias(cfg["eq3_bias"])
     _check_fem(cfg)
     _check_fem3d(cfg)
     _check_pixels(cfg["plotting"])

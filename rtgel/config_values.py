@@ -258,7 +258,19 @@ def _refuse_first(validator, instance, prefix) -> None:
         if "propertyNames" in error.schema_path:  # the path is the mapping's; the instance one of its keys
             raise ValueError(f"config: {where}: the key {quoted(error.instance)} is refused ({wanted})")
         raise ValueError(f"config: {where} = {quoted(error.instance)} is refused ({wanted})")
+    if error.validator == "oneOf" and "description" in error.schema:  # e.g. null or a number in a range
+        raise ValueError(f"config: {where} = {quoted(error.instance)} is refused ({error.schema['description']})")
     raise ValueError(f"config: {where}: {_bounded(error.message)}")
+
+
+def bounded_words(message: str) -> str:
+    """`message` with every word longer than MAX_QUOTED characters cut to it (a value quoted whole, e.g. a
+    colour or a name a cross-check did not find), so that the message stays short whatever the value and
+    keeps its key and its explanation."""
+    words = message.split(" ")
+    if all(len(w) <= MAX_QUOTED for w in words):
+        return message
+    return " ".join(w if len(w) <= MAX_QUOTED else f"{w[: MAX_QUOTED - 3]}... ({len(w)} characters)" for w in words)
 
 
 def _bounded(message: str) -> str:

@@ -61,3 +61,18 @@ LEVEL = Range(0.5, 1, low_open=False, high_open=True)
 RELATIVE_ERROR = Range(1e-6, 1, low_open=False, high_open=True)
 #: beta of Eqs. 2-3 (the drop's stretch exponent), in (0, 1).
 BETA = Range(0, 1, high_open=True)
+
+# Physical ranges of the process values: wide enough for any melt and spin coater, narrow enough that l_c,
+# g_eff and G stay finite numbers a fit can use (1e-308 or 1e308 under- or overflow on the way). The
+# command line's options and the config's melts, cylinders and experiments take them (rtgel.config).
+#: melt density (kg/m^3): from a foam to the densest metal
+DENSITY = Range(1.0, 1e5, low_open=False)
+#: surface tension (N/m): from a surfactant solution to a liquid metal
+SURFACE_TENSION = Range(1e-4, 10.0, low_open=False)
+#: cylinder radius (m)
+RADIUS = Range(1e-4, 100.0, low_open=False)
+#: rotation speed (rpm)
+SPEED = Range(0, 1e6)
+#: compare's relative tolerance, in [0, 1): at 1 and above |a - b| <= rtol max(|a|, |b|) passes any two
+#: numbers of one sign, so the comparison would say nothing.
+RELATIVE_TOLERANCE = Range(0, 1, low_open=False, high_open=True)

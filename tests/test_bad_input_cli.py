@@ -237,3 +237,11 @@ def test_the_library_accepts_the_ends_the_cli_accepts():
     assert options.level("0.5") == LEVEL.require(0.5, "level") == 0.5  # parsed text, no arithmetic: exact
     assert options.relative_error("1e-06") == RELATIVE_ERROR.require(1e-6, "rel_err") == 1e-6
     _read_drops_call(1e-6)()
+
+
+def test_compare_refuses_a_relative_tolerance_that_passes_anything(tmp_path):
+    """Principle 4 (the command line as the config): --rtol lies in [0, 1) as archive.compare.rtol does; at 1
+    and above |a - b| <= rtol max(|a|, |b|) passes any two numbers of one sign."""
+    proc = subprocess.run([sys.executable, "-m", "rtgel", "compare", str(tmp_path), str(tmp_path), "--rtol", "1e308"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "--rtol" in proc.stderr and "[0, 1)" in proc.stderr, proc.stderr

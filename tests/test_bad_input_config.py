@@ -7,7 +7,9 @@ parsed once). The slow ones run `snakemake --dry-run` to show the same messages 
 """
 
 import copy
+import os
 from functools import lru_cache
+from pathlib import Path
 
 import pytest
 import yaml
@@ -418,3 +420,56 @@ def test_a_measurement_that_is_its_own_jobs_output_is_refused(tmp_path, monkeypa
     cfg["measurements"] = [{"name": "mine", "path": "results/fits/G_mine.csv", "kind": "hairs", "experiment": "fig1_vps8"}]
     msg = refusal(cfg)
     assert "measurements" in msg and "results/fits/G_mine.csv" in msg and table.exists(), msg
+
+
+@pytest.mark.parametrize("make, words", [
+    (lambda: "missing.tar.gz", ["archive.reference", "missing.tar.gz", "not found"]),
+    (lambda: _file("results/archive/rtgel-results.tar.gz"), ["archive.reference", "the archive this run writes"]),
+    (lambda: _folder("results"), ["archive.reference", "inside results/"]),
+    (lambda: _fifo("ref.tar.gz"), ["archive.reference", "FIFO"]),
+])
+def test_a_reference_that_is_missing_or_an_output_of_the_run_is_refused(tmp_path, monkeypatch, make, words):
+    """Principle 2 (no output over an input) and 4 (every section checked): the reference compare_reference
+    reads exists, is no FIFO (which would block the job), and is neither the archive the run writes (the
+    run would replace it) nor a folder inside results/ (the report is written there)."""
+    monkeypatch.chdir(tmp_path)
+    cfg = tiny_config()
+    cfg["archive"].update(name="rtgel-results", reference=make())
+    msg = refusal(cfg)
+    assert all(w in msg for w in words), msg
+
+
+def _file(path):
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_bytes(b"")
+    return path
+
+
+def _folder(path):
+    Path(path).mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def _fifo(path):
+    os.mkfifo(path)
+    return path
+
+
+@pytest.mark.parametrize("path, value", [
+    (("experiments", "fig1_vps8", "R_m"), 1e308),
+    (("experiments", "fig1_vps8", "omega2_rpm"), 1e12),
+    (("cylinders_R_m", 0), 1e-308),
+    (("melts", "PDMS", "rho_kg_per_m3"), 1e-3),
+])
+def test_every_process_value_lies_in_the_range_the_commands_take(path, value):
+    """Principle 1: the ranges of rtgel.ranges (density, surface tension, radius, speed) hold for the config's
+    values as for the command line's options, refused by the dotted key with the range."""
+    msg = refusal(edited(path, value))
+    assert key_path(path) in msg and "must be a number in " in msg, msg
+
+
+@pytest.mark.parametrize("key, value, interval", [("measurement_error", 2.0, "(0, 0.3]"), ("contamination", 0.9, "[0, 0.2)")])
+def test_a_fit_setting_that_is_null_or_a_number_says_its_range(key, value, interval):
+    """Principle 1: the schema's 'null or a number in a range' refusals state the range, not only the key."""
+    msg = refusal(edited(("fit", key), value))
+    assert f"fit.{key}" in msg and interval in msg, msg

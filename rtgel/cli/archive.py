@@ -17,6 +17,7 @@ from pathlib import Path
 from ..archive import ArchiveError, verify_archive
 from ..compare import DEFAULT_ATOL, DEFAULT_RTOL, Tolerances, check_tolerance, compare
 from ..datasets import atomic_path
+from . import options
 from .options import require_output_apart
 
 EXIT_OK, EXIT_DIFFERENT, EXIT_ERROR = 0, 1, 2
@@ -51,7 +52,7 @@ def run_verify(args) -> int:
 def add_compare_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("a", metavar="A", help="an archive (.tar.gz) or a results folder")
     parser.add_argument("b", metavar="B", help="an archive (.tar.gz) or a results folder")
-    parser.add_argument("--rtol", type=_tolerance, help=f"relative tolerance (default: config, else {DEFAULT_RTOL:g})")
+    parser.add_argument("--rtol", type=options.relative_tolerance, help=f"relative tolerance in [0, 1) (default: config, else {DEFAULT_RTOL:g})")
     parser.add_argument("--atol", type=_tolerance, help=f"absolute tolerance (default: config, else {DEFAULT_ATOL:g})")
     parser.add_argument(
         "--config",
@@ -62,7 +63,7 @@ def add_compare_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _tolerance(text: str) -> float:
-    """A --rtol/--atol value: argparse names the option and exits 2 if it is not a finite number >= 0."""
+    """An --atol value: argparse names the option and exits 2 if it is not a finite number >= 0."""
     try:
         return check_tolerance(text, "value")
     except ValueError as exc:

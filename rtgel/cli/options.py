@@ -17,7 +17,7 @@ import argparse
 import os
 from pathlib import Path
 
-from ..ranges import BETA, LEVEL, RELATIVE_ERROR, Range
+from ..ranges import BETA, DENSITY, LEVEL, RADIUS, RELATIVE_ERROR, RELATIVE_TOLERANCE, SPEED, SURFACE_TENSION, Range
 
 
 def range_type(allowed: Range):
@@ -48,16 +48,12 @@ level = range_type(LEVEL)
 relative_error = range_type(RELATIVE_ERROR)
 beta_exponent = range_type(BETA)
 
-# Physical ranges: wide enough for any melt and spin coater, narrow enough that l_c, g_eff and G stay
-# finite numbers a fit can use (1e-308 or 1e308 under- or overflow on the way).
-#: melt density (kg/m^3): from a foam to the densest metal
-density = number(1.0, 1e5, low_open=False)
-#: surface tension (N/m): from a surfactant solution to a liquid metal
-surface_tension = number(1e-4, 10.0, low_open=False)
-#: cylinder radius (m)
-radius = number(1e-4, 100.0, low_open=False)
-#: rotation speed (rpm)
-speed = number(0, 1e6)
+# Physical ranges (rtgel.ranges: the config's melts and experiments take the same ones).
+density = range_type(DENSITY)
+surface_tension = range_type(SURFACE_TENSION)
+radius = range_type(RADIUS)
+speed = range_type(SPEED)
+relative_tolerance = range_type(RELATIVE_TOLERANCE)
 #: capillary length (mm)
 capillary_length_mm = number(1e-4, 1e4, low_open=False)
 #: acceleration jump (m/s^2)

@@ -163,13 +163,13 @@ properties:
         items: {type: number, minimum: 1.0e-6, maximum: 1000, description: "a search bound of alpha~, in [1e-6, 1000] (Eq. 3 holds to alpha ~ 8)"}
       model: {enum: [robust, exact], description: "hair-fit model carrying the plain names (docs/physics.md#observed-heights)"}
       measurement_error:
-        description: relative measurement error sigma_m (log-sd); null = estimated on [measurement_error_floor, 0.3]
+        description: "relative measurement error sigma_m (log-sd): null (estimated on [measurement_error_floor, 0.3]) or a number in (0, 0.3]"
         oneOf:
           - {type: "null"}
           - {type: number, exclusiveMinimum: 0, maximum: 0.3}
       measurement_error_floor: {type: number, exclusiveMinimum: 0, maximum: 0.3}
       contamination:
-        description: contamination weight w held fixed; null = estimated on [0, 0.2]
+        description: "contamination weight w: null (estimated on [0, 0.2]) or a number in [0, 0.2), held fixed"
         oneOf:
           - {type: "null"}
           - {type: number, minimum: 0, exclusiveMaximum: 0.2}
