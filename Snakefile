@@ -7,13 +7,17 @@ import sys
 
 from snakemake.utils import min_version
 
-from rtgel.config_values import apply_schema, check_config_files
+from rtgel.config_values import apply_schema, check_config_files, read_workflow_config
 from rtgel.runs import claim_workdir, remove_damaged_files, stop_note
 
 min_version("9.0")
 
 
-configfile: "config.yaml"
+# config.yaml, merged with the command line's --config and --configfile as `configfile: "config.yaml"`
+# would, but parsed once and by libyaml, a key written twice refused (rtgel.config_values,
+# docs/design.md#start-up); the --configfile files are checked for keys written twice too.
+read_workflow_config(workflow, "config.yaml")
+check_config_files(workflow.overwrite_configfiles)
 
 
 # The start-up checks remember what they accepted, so that a start-up with the same config, schema
@@ -25,7 +29,6 @@ COLOUR_MEMO = ".snakemake/rtgel-colours.json"
 # The config against workflow/schemas/config.schema.yaml, its defaults filled in: rtgel.config_values
 # (stricter than Snakemake's `validate`, naming the key in a message of bounded size, refusing a
 # config that expands without bound, and quicker to start).
-check_config_files(workflow.configfiles)
 apply_schema(config, memo=SCHEMA_MEMO)
 
 

@@ -11,7 +11,9 @@ pass that validation and would reach the jobs:
   again with integers that are Python ints, and with the schema's ``increasing`` keyword (an
   annotation the standard validator ignores) for ordered pairs such as bounds and ranges.
 - a key written twice: YAML keeps the last of two equal keys, so a duplicated experiment or section
-  silently replaces the first. ``check_config_files`` reads each config file again and refuses it.
+  silently replaces the first. ``read_workflow_config`` reads config.yaml once, in place of the
+  Snakefile's ``configfile:``, and refuses it; ``check_config_files`` reads the ``--configfile``
+  files again for the same check.
 
 Two more keep a config from exhausting the machine before anything else reads it:
 ``check_config_size`` refuses a config of more than MAX_CONFIG_VALUES values (a YAML alias bomb
@@ -28,6 +30,7 @@ import copy
 import hashlib
 import json
 import math
+import os
 import reprlib
 from functools import lru_cache
 from pathlib import Path
@@ -184,8 +187,10 @@ def _digest(text: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+@lru_cache(maxsize=1)
 def _validator_id() -> str:
-    """What decides the validator's answer: the schema, this module's checks and the jsonschema installed."""
+    """What decides the validator's answer: the schema, this module's checks and the jsonschema installed
+    (computed once per process: a start-up asks three times)."""
     h = hashlib.sha256(SCHEMA.read_bytes())
     h.update(Path(__file__).read_bytes())
     h.update(installation_id("jsonschema").encode())
@@ -291,11 +296,52 @@ def _construct_unique_mapping(loader, node, deep=False):
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping)
 
 
+def read_config_file(path):
+    """The content of a YAML config file, read with libyaml (where PyYAML has it); ValueError naming
+    file, line and key where it has a key twice in one mapping."""
+    with open(path, encoding="utf-8") as f:
+        return yaml.load(f, Loader=_UniqueKeyLoader)  # noqa: S506 (a safe loader's subclass)
+
+
 def check_config_files(paths) -> None:
     """ValueError naming file, line and key where a config file has a key twice in one mapping."""
     for path in paths:
-        with open(path, encoding="utf-8") as f:
-            yaml.load(f, Loader=_UniqueKeyLoader)  # noqa: S506 (a safe loader's subclass)
+        read_config_file(path)
+
+
+def read_workflow_config(workflow, path) -> None:
+    """What the Snakefile's `configfile: path` did, with the file parsed once: by libyaml, refusing a
+    key written twice (read_config_file), where Snakemake parses it with pure-Python YAML (yte) and
+    the duplicate-key check parsed it a second time (about 0.1e9 instructions of every start-up,
+    docs/design.md#start-up).
+
+    The config is made as Snakemake 9's Workflow.configfile makes it: the file is listed in
+    `workflow.configfiles` and merged into the config (snakemake.utils.update_config), then the
+    command line's values (--configfile files, --config) are merged over it again, or replace it
+    (--replace-workflow-config); a missing file is an error unless --configfile gave the config. Not
+    done: Snakemake's path variables from a `pathvars` key, which the schema refuses. Files given with
+    --configfile are Snakemake's to read; check_config_files checks them for keys written twice."""
+    from snakemake.utils import update_config
+
+    if workflow.modifier.skip_configfile:  # a module given its config by the including workflow
+        return
+    settings = workflow.config_settings
+    if os.path.exists(path):
+        content = read_config_file(path)
+        if not isinstance(content, dict):  # as Snakemake's reader refuses it
+            raise ValueError(f"config: {path} must hold a mapping of keys at its top level, got {quoted(content)}")
+        workflow.configfiles.append(path)
+        update_config(workflow.config, content)
+        if not settings.overwrite_config:
+            return
+        if settings.replace_workflow_config:
+            workflow.globals["config"] = {}
+    elif not workflow.overwrite_configfiles:
+        from snakemake.exceptions import WorkflowError
+
+        raise WorkflowError(f"Workflow defines configfile {path} but it is not present or accessible "
+                            f"(full checked path: {os.path.abspath(path)}).")
+    update_config(workflow.config, settings.overwrite_config)
 
 
 def check_values(cfg, memo=None) -> None:

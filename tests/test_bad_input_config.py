@@ -16,7 +16,7 @@ from jsonschema import Draft202012Validator
 from conftest import ROOT, run_snakemake
 from conftest import tiny_config as _tiny_config
 from rtgel.config import check_config
-from rtgel.config_values import apply_schema, check_config_files, key_path
+from rtgel.config_values import apply_schema, check_config_files, key_path, read_workflow_config
 
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 NAN, INF = float("nan"), float("inf")
@@ -211,6 +211,78 @@ def test_duplicate_key_in_the_config_file_is_refused(tmp_path):
 
 def test_shipped_config_file_has_no_duplicate_key():
     check_config_files([ROOT / "config.yaml"])
+
+
+class _Workflow:
+    """What Snakemake 9's Workflow.configfile reads and writes of its workflow: the command line's
+    config (its `overwrite_config`, --configfile files' content and --config merged), the config it
+    starts with (a copy of that), the list of config files, the module modifier."""
+
+    def __init__(self, overwrite_config, cli_files=(), replace=False):
+        from types import SimpleNamespace
+
+        self.modifier = SimpleNamespace(skip_configfile=False)
+        self.config_settings = SimpleNamespace(overwrite_config=overwrite_config, replace_workflow_config=replace,
+                                               configfiles=list(cli_files))
+        self.configfiles = list(cli_files)
+        self.globals = {"config": copy.deepcopy(overwrite_config)}
+        self.pathvars = SimpleNamespace(update=lambda _: None)  # the schema refuses a `pathvars` key
+
+    @property
+    def config(self):
+        return self.globals["config"]
+
+    @property
+    def overwrite_configfiles(self):
+        return self.config_settings.configfiles
+
+
+@pytest.mark.parametrize("overwrite, replace", [
+    ({}, False),  # a bare run
+    ({"fit": {"ci_level": 0.9}, "plotting": {"dpi": 80}}, False),  # --config over nested keys
+    ({"instability": {"n_omega1": 7}}, True),  # --replace-workflow-config
+])
+def test_the_config_file_read_once_gives_the_config_snakemakes_configfile_gives(tmp_path, overwrite, replace):
+    """Reference: Snakemake's own Workflow.configfile (`configfile:`, its pure-Python YAML reader and
+    its merges) on the same file and command line. read_workflow_config must give the same config, key
+    order included (Snakemake compares params by their repr), and list the file the same way."""
+    import snakemake.api  # noqa: F401 (snakemake.workflow imported first is a circular import)
+    from snakemake.workflow import Workflow
+
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(tiny_config(), sort_keys=False))
+    theirs, ours = _Workflow(copy.deepcopy(overwrite), replace=replace), _Workflow(copy.deepcopy(overwrite), replace=replace)
+    Workflow.configfile(theirs, str(path))
+    read_workflow_config(ours, str(path))
+    assert repr(ours.config) == repr(theirs.config) and ours.configfiles == theirs.configfiles == [str(path)]
+
+
+def test_a_missing_config_file_is_refused_unless_the_command_line_gives_the_config(tmp_path):
+    """As Snakemake's `configfile:`: no config.yaml is an error naming it, unless --configfile gave a config."""
+    from snakemake.exceptions import WorkflowError
+
+    with pytest.raises(WorkflowError, match="configfile .*config.yaml but it is not present"):
+        read_workflow_config(_Workflow({}), str(tmp_path / "config.yaml"))
+    given = _Workflow({"fit": {"ci_level": 0.9}}, cli_files=[tmp_path / "mine.yaml"])
+    read_workflow_config(given, str(tmp_path / "config.yaml"))
+    assert given.config == {"fit": {"ci_level": 0.9}} and given.configfiles == [tmp_path / "mine.yaml"]
+
+
+def test_a_config_file_without_keys_is_refused_naming_it(tmp_path):
+    """An empty file (YAML: null) or a list at the top has no config keys; Snakemake's reader refused it too."""
+    path = tmp_path / "config.yaml"
+    for text in ("", "- 1\n- 2\n"):
+        path.write_text(text)
+        with pytest.raises(ValueError, match="config.yaml must hold a mapping of keys at its top level"):
+            read_workflow_config(_Workflow({}), str(path))
+
+
+def test_the_config_file_read_once_refuses_a_key_written_twice(tmp_path):
+    """The single read keeps the duplicate-key check that the second read made."""
+    path = tmp_path / "config.yaml"
+    path.write_text("fit:\n  ci_level: 0.9\nfit:\n  ci_level: 0.95\n")
+    with pytest.raises(ValueError, match=r"line 3: config: key 'fit' appears twice"):
+        read_workflow_config(_Workflow({}), str(path))
 
 
 def test_the_schema_validator_alone_takes_5_0_as_an_integer():
