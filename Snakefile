@@ -8,7 +8,14 @@ import sys
 from snakemake.utils import min_version
 
 from rtgel.config_values import apply_schema, check_config_files
-from rtgel.runs import claim_workdir, remove_damaged_files, stop_note
+from rtgel.runs import (
+    claim_workdir,
+    files_to_remake,
+    force_remake,
+    remove_damaged_files,
+    run_dag_settings,
+    stop_note,
+)
 
 min_version("9.0")
 
@@ -40,13 +47,9 @@ include: "workflow/rules/archive.smk"
 
 
 # The locks and temporaries of a killed run go before this run takes its own (rtgel.runs).
-# A damaged intermediate (a truncated copy of a dataset, table or archive) is removed, so that its job
-# remakes it (rtgel.runs).
 if workflow.is_main_process:
     for leftover in claim_workdir(RESULTS):
         print(f"removed {leftover}, left by a run that was killed", file=sys.stderr)
-    for damaged, reason in remove_damaged_files(RESULTS):
-        print(f"removed {damaged}: {reason}; its job makes it again", file=sys.stderr)
 
 
 # Snakemake reports a run stopped by SIGTERM or Ctrl-C as failed even when no job failed: say so.
@@ -71,3 +74,19 @@ rule all:
         rules.archive.output,
         rules.figure_axisymmetry_check.output,
         rules.sensitivity.input,
+
+
+# A damaged file of the workflow's own (a truncated copy of a dataset, table or archive; rtgel.runs) is
+# removed and made again by this run, and what reads it reruns; a dry run only says so. Here, after
+# every rule is defined: only the files the workflow makes are judged (workflow_products).
+if workflow.is_main_process and (dag_settings := run_dag_settings()) is not None:
+    # -n/--dry-run: the output settings have it when the Snakefile is read (workflow.dryrun, not yet)
+    dry_run = bool(getattr(workflow.output_settings, "dryrun", False))
+    products = workflow_products()
+    damaged = remove_damaged_files(products, dry_run=dry_run)
+    for path, reason in damaged:
+        if dry_run:
+            print(f"would remove {path}: {reason}; a run makes it again", file=sys.stderr)
+        else:
+            print(f"removed {path}: {reason}; its job makes it again", file=sys.stderr)
+    force_remake(dag_settings, files_to_remake([p for p, _ in damaged], products, dry_run=dry_run))

@@ -1,6 +1,6 @@
 """A workflow run's claim on its working folder, the removal of what a killed run left behind, and
-what keeps results no older than their data (checksums of data files, damaged datasets found), and
-what a run stopped by a signal says about its jobs.
+what keeps results no older than their data (checksums of data files, damaged files of the workflow
+found, removed and remade by the run), and what a run stopped by a signal says about its jobs.
 
 An interrupted job leaves nothing that looks finished: its files are written under temporary names
 (rtgel.datasets.atomic_path) and Snakemake reruns a job whose outputs it had marked incomplete
@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import fcntl
 import hashlib
+import json
 import os
 import re
 from pathlib import Path
@@ -191,21 +192,87 @@ def file_damage(path) -> str | None:
     return check(path) if check is not None else None
 
 
-def remove_damaged_files(results="results", workdir=".") -> list[tuple[Path, str]]:
-    """Remove the damaged intermediates under `results` (file_damage: NetCDF datasets, CSV tables,
-    archives), so that Snakemake remakes them as missing outputs; returns each with the reason. The
-    workflow writes every file atomically (rtgel.datasets), so a damaged one is no write in progress
-    but a copy or disk gone wrong, and no job can use it."""
-    removed = []
-    for root, _, files in os.walk(Path(workdir) / results):
-        for name in sorted(files):
-            path = Path(root) / name
-            if not name.startswith(".") and path.is_file():
-                reason = file_damage(path)
-                if reason is not None:
-                    path.unlink(missing_ok=True)
-                    removed.append((path.relative_to(workdir), reason))
-    return removed
+def damaged_files(products, workdir=".") -> list[tuple[str, str]]:
+    """(path, reason) of each damaged file among `products`, the files the workflow makes (paths
+    relative to `workdir`), sorted by path; one that does not exist or is no regular file is not judged.
+    Only the workflow's own files are judged: a file of the user's under results/ is left alone."""
+    damaged = []
+    for path in sorted(set(map(str, products))):
+        full = Path(workdir) / path
+        if full.is_file():
+            reason = file_damage(full)
+            if reason is not None:
+                damaged.append((path, reason))
+    return damaged
+
+
+def remove_damaged_files(products, workdir=".", dry_run=False) -> list[tuple[str, str]]:
+    """Remove the damaged files among `products` (damaged_files: NetCDF datasets, CSV tables,
+    archives), unless `dry_run`; returns each with the reason. The workflow writes every file
+    atomically (rtgel.datasets), so a damaged one is no write in progress but a copy or disk gone
+    wrong, and no job can use it. Snakemake does not remake a missing intermediate whose consumers
+    are up to date: the run must also be told to make it (files_to_remake, force_remake)."""
+    damaged = damaged_files(products, workdir)
+    if not dry_run:
+        for path, _ in damaged:
+            (Path(workdir) / path).unlink(missing_ok=True)
+    return damaged
+
+
+#: The damaged files removed and not yet made again (a run stopped or failed before their jobs ran).
+REMAKE_RECORD = Path(".snakemake") / "rtgel-remake.json"
+
+
+def files_to_remake(removed, products, workdir=".", dry_run=False) -> list[str]:
+    """The files this run must make: those just `removed` and those an earlier run removed that are
+    still missing, among `products` (a file the config no longer makes is dropped). Kept in
+    REMAKE_RECORD until they exist again, so that a run stopped or failed before their jobs ran leaves
+    them to the next one (a missing file is no damage the next start-up could see). `dry_run` leaves
+    the record as it is."""
+    workdir = Path(workdir)
+    record = workdir / REMAKE_RECORD
+    try:
+        earlier = json.loads(record.read_text())
+    except (OSError, ValueError):  # none yet, or unreadable: only this run's removals are known
+        earlier = []
+    products = set(map(str, products))
+    earlier = [p for p in earlier if isinstance(p, str) and p in products and not (workdir / p).exists()]
+    remake = sorted(set(earlier) | {str(p) for p in removed if str(p) in products})
+    if not dry_run and (remake or record.exists()):
+        record.parent.mkdir(parents=True, exist_ok=True)
+        part = record.with_name(f".{record.name}.{os.getpid()}.part")
+        part.write_text(json.dumps(remake))
+        part.replace(record)
+    return remake
+
+
+def run_dag_settings():
+    """The DAG settings of the Snakemake run whose Snakefile is being read, or None when none will be
+    built (--lint, --list-rules, a Snakefile read outside Snakemake's API).
+
+    Snakemake 9 reads the Snakefile inside snakemake.api.DAGApi.__post_init__, before it gives the
+    workflow that DAGApi's settings (DAGApi.__post_init__ assigns workflow.dag_settings after the
+    read): the DAGApi is found on the call stack. Its `forcerun` is the command line's -R."""
+    import inspect
+
+    from snakemake.api import DAGApi
+
+    frame = inspect.currentframe()
+    while frame is not None:
+        owner = frame.f_locals.get("self")
+        if isinstance(owner, DAGApi):
+            return owner.dag_settings
+        frame = frame.f_back
+    return None
+
+
+def force_remake(settings, paths) -> None:
+    """Make the run remake `paths` whatever its targets, and rerun what reads them: Snakemake's
+    --forcerun, added to the run's DAG `settings` (run_dag_settings). A forced file is a target of the
+    run too, and every job of the run that reads it reruns (its input is made again); without this, a
+    missing intermediate whose consumers are up to date is left missing ("Nothing to be done")."""
+    if paths:
+        settings.forcerun = frozenset(settings.forcerun) | frozenset(map(str, paths))
 
 
 # --------------------------------------------------------------------------------------------------

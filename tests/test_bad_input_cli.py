@@ -2,6 +2,7 @@
 with NaN where a number was asked for."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -166,6 +167,36 @@ def test_predict_melt_from_a_bad_config_is_named(tmp_path, text, words, capsys):
     path.write_text(text)
     assert exit_code(["predict", "--G", "40", "--omega2", "1000", "--melt", "PDMS", "--config", str(path)]) == 2
     assert words in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, option, what", [
+    (["fit-drops", DROPS, "--fem", "{fifo}"], "--fem", "FEM dataset"),
+    (["predict", "--G", "40", "--omega2", "1000", "--model", "fem", "--fem", "{fifo}"], "--fem", "FEM dataset"),
+    (["predict", "--G", "40", "--omega2", "1000", "--fem", "{fifo}"], "--fem", "FEM dataset"),
+    (["predict", "--G", "40", "--omega2", "1000", "--melt", "PDMS", "--config", "{fifo}"], "--config", "config file"),
+])
+def test_a_fifo_input_is_named_a_fifo_not_missing(tmp_path, argv, option, what, capsys):
+    """Before: 'no FEM dataset at …' or 'no …' for a FIFO, which exists. Refused by its stat (a reader would
+    wait for a writer for ever), naming the option and what the file is."""
+    fifo = tmp_path / "m_fifo.nc"
+    os.mkfifo(fifo)
+    assert exit_code([a.format(fifo=fifo) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert f"{option} {fifo}: is a FIFO (named pipe), not a regular file: the {what} must be one" in err, err
+    assert "no FEM dataset" not in err and f"no {fifo}" not in err
+
+
+def test_compare_output_into_a_directory_is_refused_before_comparing(tmp_path, capsys):
+    """Before: the comparison ran, then 'cannot write the report: [Errno 21] Is a directory', naming no option.
+    Both inputs are missing here: only a check made before the comparison can name -o first."""
+    out = tmp_path / "reports"
+    out.mkdir()
+    assert exit_code(["compare", str(tmp_path / "a"), str(tmp_path / "b"), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert f"-o {out}: is a directory, not a regular file" in err and str(tmp_path / "a") not in err, err
+    assert list(out.iterdir()) == []  # no temporary of the report left in it
+    assert exit_code(["compare", str(tmp_path / "a"), str(tmp_path / "b"), "-o", str(tmp_path / "no" / "r.md")]) == 2
+    assert f"-o {tmp_path / 'no' / 'r.md'}: the folder {tmp_path / 'no'} does not exist" in capsys.readouterr().err
 
 
 # ------------------------------------------------------------------ the library refuses what the CLI refuses

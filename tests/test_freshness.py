@@ -7,6 +7,7 @@ they stand for (the checksum against content and mtime, the damage check against
 reader can open); the slow ones run the workflow on the tests' tiny config.
 """
 
+import json
 import os
 import shutil
 import tarfile
@@ -21,7 +22,8 @@ from conftest import run_snakemake
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.measurements import MeasurementError
 from rtgel.archive import write_archive
-from rtgel.runs import dataset_damage, file_checksums, file_damage, remove_damaged_files
+from rtgel.runs import (REMAKE_RECORD, dataset_damage, file_checksums, file_damage, files_to_remake,
+                        remove_damaged_files, run_dag_settings)
 
 OLD = 946684800  # 1 January 2000: an mtime older than any output
 
@@ -129,7 +131,10 @@ def test_files_of_the_wrong_kind_or_empty_are_found():
             assert file_damage(path) == reason
 
 
-def test_only_damaged_intermediates_are_removed(tmp_path):
+def test_only_damaged_files_of_the_workflow_are_removed(tmp_path):
+    """Only the workflow's products are judged: a damaged one goes, an intact one and a file of the
+    user's stay, whatever they look like (a hairs CSV whose '#' comment lines have commas reads as a
+    table cut short); a dry run reports the same files and deletes none."""
     results = tmp_path / "results" / "fem"
     results.mkdir(parents=True)
     _small_dataset(results / "good.nc")
@@ -139,10 +144,38 @@ def test_only_damaged_intermediates_are_removed(tmp_path):
     (results / "table.csv").write_text("a,b\n1,2\n")
     (results / "cut.csv").write_text("a,b\n1,2\n3")
     (results / "figure.png").write_bytes(b"\x89PNG")  # no rule reads a figure back: not checked
-    removed = remove_damaged_files("results", workdir=tmp_path)
-    assert [(str(p), r.split(":")[0]) for p, r in removed] == [("results/fem/cut.csv", "truncated"),
-                                                              ("results/fem/cut.nc", "truncated")]
-    assert sorted(p.name for p in results.iterdir()) == [".cut.nc.abcd1234.part", "figure.png", "good.nc", "table.csv"]
+    mine = results / "mine.csv"
+    shutil.copy(Path(__file__).parents[1] / "data" / "example_hairs.csv", mine)
+    assert file_damage(mine) is not None  # it would be taken for a damaged table if it were judged
+    products = [f"results/fem/{name}" for name in ("good.nc", "cut.nc", "table.csv", "cut.csv", "figure.png", "gone.nc")]
+    everything = sorted(p.name for p in results.iterdir())
+    dry = remove_damaged_files(products, workdir=tmp_path, dry_run=True)
+    assert sorted(p.name for p in results.iterdir()) == everything
+    removed = remove_damaged_files(products, workdir=tmp_path)
+    assert removed == dry
+    assert [(p, r.split(":")[0]) for p, r in removed] == [("results/fem/cut.csv", "truncated"), ("results/fem/cut.nc", "truncated")]
+    assert sorted(p.name for p in results.iterdir()) == [".cut.nc.abcd1234.part", "figure.png", "good.nc", "mine.csv", "table.csv"]
+
+
+def test_a_removed_file_is_remade_by_the_next_run_until_it_exists(tmp_path):
+    """A run stopped before remaking a removed file leaves it missing, no damage a later start-up could see:
+    the record keeps it for the next run until it exists again; a file the config no longer makes is
+    dropped, and a dry run leaves the record as it is."""
+    products = ["results/a.nc", "results/b.nc"]
+    assert files_to_remake(["results/a.nc"], products, workdir=tmp_path) == ["results/a.nc"]
+    assert files_to_remake([], products, workdir=tmp_path) == ["results/a.nc"]  # still missing: again
+    assert files_to_remake(["results/b.nc"], products, workdir=tmp_path, dry_run=True) == ["results/a.nc", "results/b.nc"]
+    assert files_to_remake([], ["results/b.nc"], workdir=tmp_path, dry_run=True) == []  # a.nc no longer made
+    (tmp_path / "results").mkdir()
+    (tmp_path / "results/a.nc").write_bytes(b"made again")
+    assert files_to_remake([], products, workdir=tmp_path) == []
+    assert json.loads((tmp_path / REMAKE_RECORD).read_text()) == []
+
+
+def test_outside_a_snakemake_run_there_are_no_dag_settings_to_change():
+    """run_dag_settings looks for the run's DAGApi on the call stack: none here (the workflow tests below
+    show it found inside a run, where the forced remake happens)."""
+    assert run_dag_settings() is None
 
 
 # ------------------------------------------------------------------ the workflow
@@ -234,3 +267,27 @@ def test_a_truncated_curve_is_remade_when_nothing_after_it_is_out_of_date(tmp_pa
     assert "removed results/fem/curves/h0.5.nc: truncated" in rerun.stderr
     assert curve.exists() and dataset_damage(curve) is None, (rerun.stdout + rerun.stderr)[-2000:]
     np.testing.assert_allclose(read_dataset(curve)["stretch"].values, before["stretch"].values, rtol=1e-9, equal_nan=True)
+
+
+@pytest.mark.slow
+def test_a_dry_run_deletes_nothing_and_a_file_of_the_user_is_left_alone(tmp_path, tiny):
+    """`snakemake -n` with a truncated curve: the curve survives, the run says it would remove it and plans its
+    job; a CSV of the user's under results/ (a hairs file, which a damage check takes for a table cut short)
+    is neither judged nor removed, by the dry run or by the run, which remakes the curve."""
+    target = "results/fem/lambda_alpha.nc"
+    run_snakemake(tmp_path, tiny, target)
+    curve = tmp_path / "results/fem/curves/h0.5.nc"
+    data = curve.read_bytes()
+    curve.write_bytes(data[: len(data) // 2])
+    mine = tmp_path / "results/fits/G_mine.csv"  # the name of a fit_G output, of a measurement not declared
+    mine.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copy(Path(__file__).parents[1] / "data" / "example_hairs.csv", mine)
+    for dry_flag in ("-n", "--dry-run"):
+        dry = run_snakemake(tmp_path, tiny, target, dry_flag)
+        assert "would remove results/fem/curves/h0.5.nc: truncated" in dry.stderr, dry.stderr[-2000:]
+        assert curve.read_bytes() == data[: len(data) // 2]
+        assert "rule fem:" in dry.stdout + dry.stderr and "Nothing to be done" not in dry.stdout + dry.stderr
+    rerun = run_snakemake(tmp_path, tiny, target)
+    assert "removed results/fem/curves/h0.5.nc: truncated" in rerun.stderr
+    assert dataset_damage(curve) is None
+    assert "G_mine.csv" not in rerun.stderr and mine.read_bytes() == (Path(__file__).parents[1] / "data" / "example_hairs.csv").read_bytes()

@@ -17,7 +17,7 @@ from pathlib import Path
 from ..archive import ArchiveError, verify_archive
 from ..compare import DEFAULT_ATOL, DEFAULT_RTOL, Tolerances, check_tolerance, compare
 from ..datasets import atomic_path
-from .options import require_output_apart
+from .options import require_output_apart, require_output_file
 
 EXIT_OK, EXIT_DIFFERENT, EXIT_ERROR = 0, 1, 2
 VERIFY_HELP = "check an archive's checksums and manifest"
@@ -110,6 +110,7 @@ def run_compare(args) -> int:
     try:
         if args.output:
             require_output_apart(args.output, "-o", inputs=[args.a, args.b] + ([args.config] if args.config else []))
+            require_output_file(args.output, "-o")
         tol = _tolerances(args)
         rows, md, table = compare(args.a, args.b, tol)
     except (ArchiveError, OSError, ValueError) as exc:

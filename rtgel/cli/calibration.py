@@ -21,6 +21,7 @@ import numpy as np
 import yaml
 
 from .. import calibration, model, params, stats
+from ..measurements import MeasurementError, require_regular_file
 from .fit import DEFAULTS, check_process
 from .options import (acceleration, beta_exponent, alpha_tilde, capillary_length_mm, cut, density, height_mm, level, log_median, log_sd,
                       modulus, number, radius, relative_error, speed, surface_tension)
@@ -86,11 +87,21 @@ def _register_predict(subparsers):
 def _fem_surface(path, required=True):
     """The FEM surface of --fem or the workflow's dataset; a ValueError naming the command that makes it."""
     p = Path(path or DEFAULT_FEM)
-    if not p.is_file():
+    if not p.exists():
         if not required:
             return None
         raise ValueError(f"no FEM dataset at {p}: make it with `{MAKE_FEM}` (or pass --fem FILE, or use --model eq3)")
+    _require_regular(p, "--fem" if path else "the default --fem", "FEM dataset")
     return calibration.FemSurface.from_file(p)
+
+
+def _require_regular(path, option, what):
+    """A ValueError naming `option` when `path` exists but is no regular file (a FIFO, a device, a
+    folder: rtgel.measurements.require_regular_file, by stat, without opening it)."""
+    try:
+        require_regular_file(path, what)
+    except MeasurementError as exc:
+        raise ValueError(f"{option} {exc}") from None
 
 
 def _surface(args):
@@ -174,8 +185,9 @@ def _melt(args):
     if args.melt is None:
         return args.rho, args.gamma
     path = Path(args.config)
-    if not path.is_file():
+    if not path.exists():
         raise ValueError(f"--melt {args.melt} needs the config's melts: no {path} (pass --config or --rho/--gamma)")
+    _require_regular(path, "--config", "config file")
     try:
         cfg = yaml.safe_load(path.read_text(encoding="utf-8"))
     except (yaml.YAMLError, UnicodeDecodeError) as exc:

@@ -8,7 +8,8 @@ confidence level in [0.5, 1), a density of 1 to 1e5 kg/m^3, ...): a finite but a
 1e308) would otherwise under- or overflow in l_c, g_eff or G and come out as a result.
 
 ``require_output_apart``: an output option that names one of the command's inputs, or a path inside
-an input folder, is refused before anything is written.
+an input folder, is refused before anything is written; ``require_output_file``: one that names a
+directory, FIFO or device, or a file in no existing folder, is refused before the work.
 """
 
 from __future__ import annotations
@@ -97,3 +98,20 @@ def require_output_apart(output, option, inputs):
         if source.is_dir() and out.resolve().is_relative_to(source.resolve()):
             raise ValueError(f"{option} {output}: lies inside the compared folder {source}; writing there would change "
                              "what is compared (choose a file outside it)")
+
+
+def require_output_file(output, option):
+    """ValueError naming `option` when the output path cannot become a file: an existing directory, FIFO,
+    socket or device (the report is renamed into place, rtgel.datasets.atomic_path), or a path in a folder
+    that does not exist. Checked by stat before the command's work, so that no comparison is made for
+    nothing."""
+    from ..measurements import MeasurementError, require_regular_file
+
+    out = Path(output)
+    if os.path.lexists(out):
+        try:
+            require_regular_file(out, "report")
+        except MeasurementError as exc:
+            raise ValueError(f"{option} {exc} (choose a file name)") from None
+    elif not out.parent.is_dir():
+        raise ValueError(f"{option} {output}: the folder {out.parent} does not exist")

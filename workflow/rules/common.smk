@@ -193,17 +193,16 @@ def figure_measured(name):
 # Archive and comparison (rules/archive.smk).
 
 
-def dataset_targets():
-    """Every dataset and table the workflow makes: the NetCDF and CSV files under results/.
+def workflow_products():
+    """Every file under results/ that the workflow makes with this config: the outputs of its jobs.
 
     Collected from the rules: their outputs without wildcards, and for every file a rule asks for
     (its inputs), all the outputs of the job that makes it (so the .nc beside a per-job .csv that a
-    collecting rule expands is archived too). A new stage's datasets are archived without an edit
-    here. Figures and their plotted data, logs, archives and reports are left out
-    (rtgel.archive.EXCLUDED_DIRS).
+    collecting rule expands is counted too). A new stage's files are counted without an edit here.
+    A file under results/ that no job of this config makes (one of the user's, a fit of a measurement
+    no longer declared) is not among them, even where a rule's pattern would match its name.
+    Nor is a file that only an input function names (none is: every file of a tiny `all` run is found).
     """
-    from rtgel.archive import is_dataset_path  # here, not at every start-up: only the archive asks
-
     rules_ = list(workflow.rules)
     wanted = set()
     for r in rules_:
@@ -217,7 +216,17 @@ def dataset_targets():
         if producer is not None:
             wildcards = producer.get_wildcards(path)
             jobs.update(str(o.apply_wildcards(wildcards)) for o in producer.output)
-    return sorted(p for p in jobs if is_dataset_path(p[len(RESULTS) + 1 :]))
+    return jobs
+
+
+def dataset_targets():
+    """Every dataset and table the workflow makes: the NetCDF and CSV files under results/
+    (workflow_products). Figures and their plotted data, logs, archives and reports are left out
+    (rtgel.archive.EXCLUDED_DIRS).
+    """
+    from rtgel.archive import is_dataset_path  # here, not at every start-up: only the archive asks
+
+    return sorted(p for p in workflow_products() if is_dataset_path(p[len(RESULTS) + 1 :]))
 
 
 def archived_config():
