@@ -193,6 +193,22 @@ def figure_measured(name):
 # Archive and comparison (rules/archive.smk).
 
 
+def _job_making(path, products):
+    """(rule, wildcards) of the job that makes `path`, or None: the first of `products` (each rule with
+    its products) that matches, as rule.is_producer and rule.get_wildcards find it. A product without
+    wildcards is compared as text and a pattern's regex is tried only where its text before the first
+    wildcard fits, so that few of Snakemake's regexes are compiled (this runs at every start-up)."""
+    for rule, outputs in products:
+        for output in outputs:
+            pattern = str(output)
+            if "{" not in pattern:
+                if path == pattern:
+                    return rule, {}
+            elif path.startswith(output.constant_prefix()) and (found := output.match(path)) is not None:
+                return rule, found.groupdict()
+    return None
+
+
 def workflow_products():
     """Every file under results/ that the workflow makes with this config: the outputs of its jobs.
 
@@ -208,14 +224,13 @@ def workflow_products():
     for r in rules_:
         wanted.update(str(f) for f in r.output if "{" not in str(f))
         wanted.update(str(f) for f in r.input if isinstance(f, str) and "{" not in f)
+    products = [(r, list(r.products())) for r in rules_]
     jobs = set()
     for path in wanted:
-        if not path.startswith(f"{RESULTS}/"):
-            continue
-        producer = next((r for r in rules_ if r.is_producer(path)), None)
-        if producer is not None:
-            wildcards = producer.get_wildcards(path)
-            jobs.update(str(o.apply_wildcards(wildcards)) for o in producer.output)
+        job = _job_making(path, products) if path.startswith(f"{RESULTS}/") else None
+        if job is not None:
+            producer, wildcards = job
+            jobs.update(str(o.apply_wildcards(wildcards)) if wildcards else str(o) for o in producer.output)
     return jobs
 
 
