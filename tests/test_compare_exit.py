@@ -153,11 +153,12 @@ def test_missing_side_and_unreadable_dataset_case_exit_2(sides, tmp_path, capsys
 
 
 def test_report_that_cannot_be_written_case_exits_2(sides, tmp_path, capsys):
-    """Probe: -o into a folder that cannot be created (under a plain file)."""
+    """Probe: -o into a folder that cannot be created (under a plain file): refused before the comparison,
+    naming -o and why (before: the comparison ran, then 'cannot write the report')."""
     a, folder = sides
     (tmp_path / "plain").write_text("")
     assert compare_main([str(a), str(folder), "-o", str(tmp_path / "plain/report.md")]) == 2
-    assert "cannot write the report" in capsys.readouterr().err
+    assert f"-o {tmp_path / 'plain/report.md'}: {tmp_path / 'plain'} is not a folder" in capsys.readouterr().err
 
 
 def test_tolerances_refuse_negative_and_nonfinite_values():

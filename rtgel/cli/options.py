@@ -110,4 +110,5 @@ def require_output_file(output, option):
         except MeasurementError as exc:
             raise ValueError(f"{option} {exc} (choose a file name)") from None
     elif not out.parent.is_dir():
-        raise ValueError(f"{option} {output}: the folder {out.parent} does not exist")
+        why = f"{out.parent} is not a folder" if os.path.lexists(out.parent) else f"the folder {out.parent} does not exist"
+        raise ValueError(f"{option} {output}: {why}")
