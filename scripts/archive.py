@@ -6,7 +6,7 @@ from pathlib import Path
 from rtgel.archive import write_archive
 from rtgel.joblog import job_log
 
-job_log(snakemake)
+log = job_log(snakemake)
 
 # the rtgel checkout this script belongs to (Snakemake sets __file__ to the real script path)
 repo = Path(__file__).resolve().parents[1]
@@ -17,6 +17,5 @@ manifest = write_archive(
     config=snakemake.params.config,
     repo=repo,
 )
-with open(snakemake.log[0], "w") as log:
-    print(f"archived {len(manifest['files'])} files into {snakemake.output[0]}", file=log)
-    print(json.dumps({"git": manifest["git"], "software": manifest["software"]}, indent=2), file=log)
+log.info("archived %d files into %s", len(manifest["files"]), snakemake.output[0])
+log.info("%s", json.dumps({"git": manifest["git"], "software": manifest["software"]}, indent=2))

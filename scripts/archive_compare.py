@@ -10,7 +10,7 @@ from rtgel.compare import Tolerances, compare
 from rtgel.datasets import atomic_path
 from rtgel.joblog import job_log
 
-job_log(snakemake)
+log = job_log(snakemake)
 
 tol = Tolerances.from_config(snakemake.params.tolerances)
 rows, md, table = compare(snakemake.input.archive, snakemake.input.reference, tol)
@@ -18,8 +18,7 @@ for path, text in ((snakemake.output.report, md), (snakemake.output.table, table
     with atomic_path(path) as tmp:
         Path(tmp).write_text(text)
 bad = [r for r in rows if not r.ok]
-with open(snakemake.log[0], "w") as log:
-    verdict = "agree within tolerance" if not bad else f"differ: {len(bad)} of {len(rows)} rows"
-    print(f"{snakemake.input.archive} vs {snakemake.input.reference}: {verdict}", file=log)
-    for r in bad:
-        print(f"  {r.dataset} {r.variable}: {r.status} {r.note}", file=log)
+verdict = "agree within tolerance" if not bad else f"differ: {len(bad)} of {len(rows)} rows"
+log.info("%s vs %s: %s", snakemake.input.archive, snakemake.input.reference, verdict)
+for r in bad:
+    log.info("  %s %s: %s %s", r.dataset, r.variable, r.status, r.note)

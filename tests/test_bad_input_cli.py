@@ -5,6 +5,7 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -184,6 +185,28 @@ def test_a_fifo_input_is_named_a_fifo_not_missing(tmp_path, argv, option, what, 
     err = capsys.readouterr().err
     assert f"{option} {fifo}: is a FIFO (named pipe), not a regular file: the {what} must be one" in err, err
     assert "no FEM dataset" not in err and f"no {fifo}" not in err
+
+
+def test_a_fifo_given_as_drops_is_named_by_its_option(tmp_path, capsys):
+    """Before: 'error: <path>: is a FIFO …' without the option, as if it were the hairs file."""
+    fifo = tmp_path / "drops_fifo.csv"
+    os.mkfifo(fifo)
+    assert exit_code(["fit-hairs", EXAMPLE, "--omega2", "1000", "--drops", str(fifo)]) == 2
+    assert f"--drops {fifo}: is a FIFO (named pipe), not a regular file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("kind", ["fifo", "device"])
+def test_compare_output_that_is_a_fifo_or_device_is_refused_before_comparing(tmp_path, kind, capsys):
+    """-o naming a FIFO (a writer would wait for a reader) or a device (/dev/null: the report would be lost,
+    and its temporary renamed over the device): refused by its stat, naming -o; the inputs are missing, so
+    only a check made before the comparison can answer first."""
+    out = tmp_path / "report_fifo.md" if kind == "fifo" else Path("/dev/null")
+    if kind == "fifo":
+        os.mkfifo(out)
+    assert exit_code(["compare", str(tmp_path / "a"), str(tmp_path / "b"), "-o", str(out)]) == 2
+    what = "is a FIFO (named pipe)" if kind == "fifo" else "is a character device"
+    err = capsys.readouterr().err
+    assert f"-o {out}: {what}, not a regular file" in err and str(tmp_path / "a") not in err, err
 
 
 def test_compare_output_into_a_directory_is_refused_before_comparing(tmp_path, capsys):

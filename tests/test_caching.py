@@ -79,6 +79,15 @@ def test_full_run_then_nothing_planned(full_run):
     assert dry_run(full_run, tiny_config()) == {}
 
 
+def test_drop_order_and_thread_counts_plan_nothing_whatever_the_target(full_run):
+    """Principle 5 for every target of a full run, the archive's among them (before: reordering
+    shapes.h0_over_lc or a thread count reran the archive, whose params held the config as written)."""
+    cfg = tiny_config()
+    cfg["shapes"]["h0_over_lc"] = cfg["shapes"]["h0_over_lc"][::-1]
+    cfg["fem"]["threads"] = cfg["fem3d"]["threads"] = 2
+    assert dry_run(full_run, cfg) == {}
+
+
 def test_plotting_change_plans_only_figures(full_run):
     cfg = tiny_config()
     cfg["plotting"]["dpi"] += 10
@@ -154,7 +163,9 @@ def test_snakemake_archive_verifies_and_compare_reference_reports(full_run, tmp_
     assert sorted(set(check.members) - {"manifest.json", "config.yaml"}) == datasets
     with tarfile.open(path, "r:gz") as tar:
         archived = yaml.safe_load(tar.extractfile("config.yaml"))
-    assert archived == {k: v for k, v in cfg.items() if k != "plotting"}
+    # the config as the jobs take it: no plotting, the drops sorted, no thread counts
+    assert archived == {k: ({kk: vv for kk, vv in v.items() if kk != "threads"} if k in ("fem", "fem3d") else v)
+                        for k, v in cfg.items() if k != "plotting"}
 
     refused = run_snakemake(full_run, cfg, "-n", "compare_reference", check=False)
     assert refused.returncode != 0 and "archive.reference is null" in refused.stdout + refused.stderr
@@ -170,6 +181,14 @@ def test_snakemake_archive_verifies_and_compare_reference_reports(full_run, tmp_
     table = (work / f"results/compare/{name}_vs_reference.csv").read_text()
     assert table.startswith("dataset,variable,status")
     assert (work / f"results/archive/{name}.tar.gz").read_bytes() != path.read_bytes()  # it records the reference
+    # every job's log is whole, the archive's and compare_reference's among them (principle 7: before, both
+    # scripts reopened their log after job_log and wrote over its first lines)
+    logs = sorted((work / "results/logs").rglob("*.log"))
+    assert {"archive.log", "compare_reference.log"} <= {p.name for p in logs}
+    broken = [p.name for p in logs
+              if not ((text := p.read_text()).startswith("rule ") and "\ndone: " in text and "\x00" not in text)]
+    assert broken == []
+    assert "agree within tolerance" in (work / "results/logs/compare_reference.log").read_text()
 
 
 KILLED_WRITE = textwrap.dedent(

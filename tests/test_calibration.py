@@ -452,6 +452,11 @@ def test_workflow_fits_a_declared_stretched_drop_set(tmp_path):
     rows = pd.read_csv(tmp_path / "results/fits/G_drops_steps.csv")
     assert set(rows.quantity) >= {"G_Pa", "n_used"} and set(rows.dataset) == {"steps"}
     assert (tmp_path / "results/figures/lambda_alpha.png").stat().st_size > 0
+    # its log is whole: the rule, the data file with its checksum, the fit, the end (before: the script reopened
+    # the log after job_log and wrote over its first lines)
+    log = (tmp_path / "results/logs/fit_G_drops_steps.log").read_text()
+    assert log.startswith("rule fit_G_drops (stretched=steps)\ndata file data/steps.csv, sha256 "), log[:300]
+    assert "steps: G = " in log and "\ndone: results/fits/G_drops_steps.nc" in log and "\x00" not in log
 
 
 def test_fig2c_reads_a_multi_step_drop_file(tmp_path):

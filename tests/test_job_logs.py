@@ -106,8 +106,17 @@ def test_every_rule_with_a_script_has_a_log_and_its_script_sets_it_up():
                 rules[name] = ("log:" in block, (smk.parent / script.group(1)).resolve())
     assert len(rules) >= 25
     assert [n for n, (has_log, _) in rules.items() if not has_log] == []
-    missing = [n for n, (_, script) in rules.items() if "\njob_log(snakemake)\n" not in script.read_text()]
+    missing = [n for n, (_, script) in rules.items() if not re.search(r"\n(log = )?job_log\(snakemake\)\n", script.read_text())]
     assert missing == []
+
+
+def test_no_script_writes_its_log_but_through_job_log():
+    """The class: a script that opened snakemake.log[0] itself after job_log wrote over the job's lines
+    (before: archive.log began 'archived 34 fdone: …', compare_reference.log 'results/archive/rtgel-rdone: …',
+    a failing fit_G_drops log with 133 NUL bytes, its rule and data-file lines lost). Only job_log opens it."""
+    writers = [p.name for p in sorted((ROOT / "scripts").glob("*.py"))
+               if re.search(r"snakemake\.log\b(?!\)\n)", p.read_text().replace("job_log(snakemake)", ""))]
+    assert writers == []
 
 
 # ------------------------------------------------------------------ a run stopped by a signal

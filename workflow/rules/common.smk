@@ -246,9 +246,16 @@ def dataset_targets():
 
 def archived_config():
     """The resolved config the archive records: all of it but the plotting settings, which shape no
-    dataset (so a plotting change reruns only figures, and leaves the archive byte-identical).
+    dataset (so a plotting change reruns only figures, and leaves the archive byte-identical), with
+    the drops sorted and the FEM sections without their thread counts, as the jobs take them (so that
+    neither the order the drops are written in nor a thread count reruns the archive).
     """
-    return {key: value for key, value in config.items() if key != "plotting"}
+    resolved = {key: value for key, value in config.items() if key != "plotting"}
+    resolved["shapes"] = shapes_params()
+    for section in ("fem", "fem3d"):
+        if section in resolved:
+            resolved[section] = without_threads(section)
+    return resolved
 
 
 def archive_path():
