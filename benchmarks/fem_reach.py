@@ -15,7 +15,10 @@ The extra observables are read at every recorded point by wrapping rtgel.fem.val
 One thread. Not a test: run it by hand (minutes to an hour per drop on a loaded machine),
 
     python benchmarks/fem_reach.py [--h0 1.0] [--max-dofs 12000 25000 50000 100000] [--thresholds 1.15/1.05]
-                                   [--mesh '{"film_layers": 3}']
+                                   [--mesh '{"film_layers": 3}'] [--element p3bubble_p2disc [--order 3]]
+
+--element replaces fem.element for every run (and fem.mesh.order by the element's own order, where it
+has one: p3bubble_p2disc 3, p2bubble_p1disc 2; --order overrides it).
 """
 
 import os
@@ -37,6 +40,7 @@ import rtgel.fem.validity as validity  # noqa: E402
 from rtgel.config import solve_drop_settings  # noqa: E402
 from rtgel.fem.adapt import adapt_from_config  # noqa: E402
 from rtgel.fem.curves import alpha_grid, solve_drop  # noqa: E402
+from rtgel.fem.neohooke import BUBBLE_ELEMENTS, ELEMENTS  # noqa: E402
 from rtgel.pendant import pendant_drop  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -159,17 +163,26 @@ def main():
                     help="j_threshold/mark_threshold pairs, each run at --thresholds-dofs")
     ap.add_argument("--thresholds-dofs", type=int, default=50000)
     ap.add_argument("--mesh", default="{}", help="JSON overrides of fem.mesh for every run, e.g. '{\"film_layers\": 3}'")
+    ap.add_argument("--element", choices=ELEMENTS, help="fem.element for every run (default: config.yaml's)")
+    ap.add_argument("--order", type=int, help="fem.mesh.order (default: the element's own, else config.yaml's)")
     ap.add_argument("--json", help="append every run's entries to this file as JSON lines")
     args = ap.parse_args()
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())["fem"]
     cfg["mesh"] = {**cfg["mesh"], **json.loads(args.mesh)}
+    if args.element:
+        cfg["element"] = args.element
+        if args.element in BUBBLE_ELEMENTS:
+            cfg["mesh"]["order"] = BUBBLE_ELEMENTS[args.element][0]
+    if args.order:
+        cfg["mesh"]["order"] = args.order
     default = dataclasses.replace(adapt_from_config(cfg), max_refinements=args.max_refinements)
     runs = [(f"max_dofs {n}", dataclasses.replace(default, max_dofs=n)) for n in args.max_dofs]
     for pair in args.thresholds:
         j, m = (float(x) for x in pair.split("/"))
         runs.append((f"{j:g}/{m:g}, max_dofs {args.thresholds_dofs}",
                      dataclasses.replace(default, j_threshold=j, mark_threshold=m, max_dofs=args.thresholds_dofs)))
-    print(f"fem.adapt: {default} (max_dofs and thresholds per run); fem.mesh: {cfg['mesh']}")
+    print(f"fem.element: {cfg['element']}, condense {cfg.get('condense', True)}; fem.adapt: {default} "
+          f"(max_dofs and thresholds per run); fem.mesh: {cfg['mesh']}")
     print("h0 | setting | stop, alpha_stop | dofs | refinements (alphas) | solver CPU | lambda(12 / 16 / 20) | "
           "last valid point: worst det F at (r, z), its element size; stretch, 2W/G there | largest 2W/G and "
           "stretch there | first invalid point | largest 2W/G at alpha 12 / 14 / 16")

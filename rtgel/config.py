@@ -485,7 +485,8 @@ def _check_job_keys(cfg):
 
 def _check_fem(cfg):
     """The FEM's alpha grid exists and holds every alpha it is to save (rtgel.fem.curves drops any other);
-    the element-size floor is below its cap (else the cap alone sets the size); the elastic law has the
+    the element-size floor is below its cap (else the cap alone sets the size); p3bubble_p2disc has
+    fem.mesh.order 3 (its only order); the elastic law has the
     parameter it takes and no other (the schema bounds each parameter). The grid's size is checked in
     rtgel.config_limits."""
     fem = cfg["fem"]
@@ -500,6 +501,10 @@ def _check_fem(cfg):
     mesh = fem["mesh"]
     if mesh["maxh_min"] > mesh["maxh_max"]:
         raise ValueError(f"config: fem.mesh.maxh_min ({mesh['maxh_min']}) must not exceed fem.mesh.maxh_max ({mesh['maxh_max']})")
+    element = fem.get("element", "taylor_hood")
+    if element == "p3bubble_p2disc" and mesh["order"] != 3:
+        raise ValueError(f"config: fem.mesh.order = {mesh['order']}: fem.element p3bubble_p2disc (P3 + quartic bubbles / "
+                         "discontinuous P2) is an order-3 element, so fem.mesh.order must be 3")
 
 
 def _check_sensitivity(cfg, variants_memo=None):

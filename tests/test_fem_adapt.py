@@ -59,6 +59,32 @@ def test_transfer_is_exact_for_fields_both_meshes_hold(element):
     assert cell.mesh.ne > snapshot.mesh.ne  # the mesh did refine
 
 
+def test_transfer_is_exact_for_the_order_3_element():
+    """Reference: as above one order up: a cubic displacement and a quadratic pressure lie in the
+    spaces of p3bubble_p2disc (P3 + quartic bubbles / discontinuous P2, order 3) on a straight-sided
+    mesh and on every refinement of it, so the transfer reproduces them to round-off, over two
+    successive refinements."""
+    import ngsolve as ng
+
+    cell = cylinder_cell(radius=1.0, height=2.0, maxh=0.5, order=3)
+    problem = NeoHookeanCell(cell, element="p3bubble_p2disc")
+    u_exact = ng.CF((ng.x * ng.y * ng.y, ng.x ** 3 - 0.5 * ng.x * ng.y * ng.y))
+    p_exact = 1 + ng.x * ng.y + 2 * ng.y * ng.y
+    problem.gf.components[0].Set(u_exact)
+    problem.gf.components[1].Set(p_exact)
+    carriers = pressure_carriers(problem)
+    for k in range(2):
+        r, z, tris = problem.mesh_arrays()
+        marked = (r[tris].mean(axis=1) < 0.5 / (k + 1)) & (z[tris].mean(axis=1) < 1.0)
+        snapshot = Snapshot(problem, carriers)
+        refine_mesh(cell.mesh, marked, cell.spec.order)
+        problem.remesh(cell)
+        snapshot.transfer(problem)
+        assert _l2(problem.u - u_exact, cell.mesh) < 1e-11
+        assert _l2(problem.p - p_exact, cell.mesh) < 1e-11
+    assert cell.mesh.ne > snapshot.mesh.ne
+
+
 def test_marking_takes_the_neighbours():
     """Reference: the definition, on a strip of four triangles sharing vertices in a chain."""
     tris = np.array([[0, 1, 2], [1, 2, 3], [2, 3, 4], [4, 5, 6]])

@@ -1,6 +1,6 @@
 """The elastic laws of the FEM (rtgel.fem.material) against closed forms and their limits.
 
-The homogeneous incompressible uniaxial stretch is a state the P2 displacement and every pressure
+The homogeneous incompressible uniaxial stretch is a state the P2 (and P3) displacement and every pressure
 space hold exactly (u_r = (lambda^(-1/2) - 1) r, u_z = (lambda - 1) z, p constant), so the discrete
 solution under a dead load is the continuum one to the Newton tolerance: any departure from the
 closed-form nominal stress is an error of the energy, of its differentiation, or of the stress
@@ -66,8 +66,9 @@ def uniaxial_cylinder(material, element, radius=0.5, length=1.0, maxh=0.3):
     face.edges.Max(X).name = "surface"
     face.edges.Max(Y).name = "top"
     mesh = ng.Mesh(OCCGeometry(face, dim=2).GenerateMesh(maxh=maxh))
-    mesh.Curve(2)
-    cell = Cell(mesh=mesh, h0=length, film_height=0.0, radius=radius, r_foot=radius, spec=MeshSpec(order=2),
+    order = 3 if element == "p3bubble_p2disc" else 2  # the P3 element is defined at order 3 only
+    mesh.Curve(order)
+    cell = Cell(mesh=mesh, h0=length, film_height=0.0, radius=radius, r_foot=radius, spec=MeshSpec(order=order),
                 profile_r=np.array([0.0, radius]), profile_z=np.array([length, length]))
     problem = NeoHookeanCell(cell, element=element, material=material)  # tip: top centre; edge: bottom rim
     (u, _) = problem.fes.TrialFunction()
@@ -77,7 +78,7 @@ def uniaxial_cylinder(material, element, radius=0.5, length=1.0, maxh=0.3):
     return problem, T
 
 
-@pytest.mark.parametrize("element", ["taylor_hood", "p2bubble_p1disc"])
+@pytest.mark.parametrize("element", ["taylor_hood", "p2bubble_p1disc", "p3bubble_p2disc"])
 @pytest.mark.parametrize("law", list(LAWS))
 def test_uniaxial_stretch_matches_the_closed_form_nominal_stress(law, element):
     """Reference: the closed-form nominal stress of each law (nominal_stress). The cylinder is loaded

@@ -12,7 +12,8 @@ The paper's FEM model (Materials and Methods), with NGSolve in place of COMSOL:
   and every integrand is weighted by r (the 2 pi is dropped). Quadrature points never lie on r = 0,
   so u_r / r is safe inside integrals.
 * Incompressibility: mixed displacement-pressure, the element chosen by `mixed_space` (Taylor-Hood
-  P_k / P_(k-1), or the locally incompressible P2 + cubic bubbles / discontinuous P1); the Lagrangian
+  P_k / P_(k-1), or the locally incompressible P2 + cubic bubbles / discontinuous P1, or its next
+  sibling P3 + quartic bubbles / discontinuous P2); the Lagrangian
 
       L(u, p) = integral of [ W(F) - p (det F - 1) - b u_z ] r dr dz
 
@@ -51,7 +52,11 @@ from .newton import NewtonSettings, SaddlePointNewton
 
 
 #: The mixed elements (config.yaml fem.element; docs/physics.md#incompressibility).
-ELEMENTS = ("taylor_hood", "p2bubble_p1disc")
+ELEMENTS = ("taylor_hood", "p2bubble_p1disc", "p3bubble_p2disc")
+
+#: The locally incompressible elements and the one displacement (and mesh curving) order each is
+#: defined for (fem.mesh.order): (displacement order, bubble order, discontinuous pressure order).
+BUBBLE_ELEMENTS = {"p2bubble_p1disc": (2, 3, 1), "p3bubble_p2disc": (3, 4, 2)}
 
 
 @dataclass(frozen=True)
@@ -92,7 +97,11 @@ def mixed_space(mesh, order: int, element: str = "taylor_hood", condense: bool =
     mean of det F is 1 (local incompressibility). With `condense` its bubbles and the linear part of
     each element's pressure are eliminated element by element; the element-constant pressure stays
     global, because the local block of the bubbles (2 dofs) against all 3 pressure dofs is singular.
-    The factorised system is then P2 plus one pressure per element.
+    The factorised system is then P2 plus one pressure per element. p3bubble_p2disc: the next element
+    of the family, P3 plus quartic bubbles / discontinuous P2 (order 3 only, the mesh curved at 3),
+    condensed the same way (its interior displacement dofs and the 5 non-constant pressures of each
+    element; the element constant stays global for the same reason): the factorised system is P3 on
+    vertices and edges plus one pressure per element (docs/physics.md#higher-order-element).
     """
     import ngsolve as ng
 
@@ -101,10 +110,11 @@ def mixed_space(mesh, order: int, element: str = "taylor_hood", condense: bool =
     dirichlet = dict(dirichletx="base|axis|outer", dirichlety="base")
     if element == "taylor_hood":
         return ng.VectorH1(mesh, order=order, **dirichlet) * ng.H1(mesh, order=order - 1), False
-    if order != 2:
-        raise ValueError(f"p2bubble_p1disc is an order-2 element (mesh order {order})")
-    V = ng.VectorH1(mesh, order=2, orderinner=3, **dirichlet)
-    Q = ng.L2(mesh, order=1)
+    k, bubble, pressure = BUBBLE_ELEMENTS[element]
+    if order != k:
+        raise ValueError(f"{element} is an order-{k} element (mesh order {order}; fem.mesh.order must be {k})")
+    V = ng.VectorH1(mesh, order=k, orderinner=bubble, **dirichlet)
+    Q = ng.L2(mesh, order=pressure)
     if condense:
         # Dof 0 of NGSolve's orthogonal L2 basis is the element constant. The product space copies
         # the coupling types when it is built (later changes are not seen), so set them here.
@@ -192,6 +202,9 @@ class NeoHookeanCell(SaddlePointNewton):
         k = self.cell.spec.order
         if self.element == "taylor_hood":
             return "Taylor-Hood P%d/P%d" % (k, k - 1)
+        if self.element == "p3bubble_p2disc":
+            return "P3 + quartic bubbles / discontinuous P2" + (
+                " (bubbles and non-constant pressures condensed)" if self.condense else "")
         return "P2 + cubic bubbles / discontinuous P1" + (" (bubbles and linear pressures condensed)" if self.condense else "")
 
     @property

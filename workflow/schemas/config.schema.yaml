@@ -224,13 +224,13 @@ properties:
           refine_root_zone: {type: number, exclusiveMinimum: 0, maximum: 1}
           root_zone_hmin: {type: number, minimum: 0}
       element:
-        enum: [taylor_hood, p2bubble_p1disc]
+        enum: [taylor_hood, p2bubble_p1disc, p3bubble_p2disc]
         default: taylor_hood
-        description: "mixed element (rtgel.fem.neohooke.mixed_space): Taylor-Hood P2/P1 or P2 + cubic bubbles / discontinuous P1"
+        description: "mixed element (rtgel.fem.neohooke.mixed_space): Taylor-Hood P_k/P_(k-1), P2 + cubic bubbles / discontinuous P1 (fem.mesh.order 2) or P3 + quartic bubbles / discontinuous P2 (fem.mesh.order 3)"
       condense:
         type: boolean
         default: true
-        description: static condensation of the element-local dofs (p2bubble_p1disc; Taylor-Hood has none)
+        description: static condensation of the element-local dofs (p2bubble_p1disc, p3bubble_p2disc; Taylor-Hood has none)
       material: {$ref: "#/$defs/material", default: {law: neo_hookean}}
       alpha_max: {$ref: "#/$defs/positive"}
       alpha_step: {$ref: "#/$defs/positive"}
