@@ -204,7 +204,7 @@ def test_a_height_beyond_any_hair_is_refused_with_its_row(tmp_path):
     (["fit-drops", DROPS, "--fem", FEM, "--omega2", "900"], "has omega2_rpm per row: leave out --omega2"),
     (["fem-threshold", "--kH", "1e-308"], "--kH must lie in [0.01, 500]"),
     (["fem-threshold", "--kH", "1e308"], "--kH must lie in [0.01, 500]"),
-    (["fem-threshold", "--kH", "2", "--maxh", "1e-308"], "--maxh"),
+    (["fem-threshold", "--kH", "2", "--maxh", "1e-308"], "--maxh 1e-308 would mesh the cell with more than 1e308 dofs"),
     (["fem-threshold", "--kH", "2", "--maxh", "0.001"], "dofs, beyond the dense inertia count"),
     (["fem-threshold", "--kH", "2", "--rtol", "1e-300"], "--rtol must lie in [1e-10, 1)"),
 ])

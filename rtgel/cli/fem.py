@@ -50,7 +50,9 @@ def _check_options(args) -> None:
         raise ValueError(f"--maxh must be a number in (0, 1] (units of H: one element across the layer at most), not {args.maxh}")
     maxh = default_maxh(args.kH) if args.maxh is None else args.maxh
     if (estimate := estimated_dofs(args.kH, 1.0, maxh)) > MAX_DENSE_DOFS:
-        raise ValueError(f"--maxh {maxh:.3g} would mesh the cell with about {estimate:.3g} dofs, beyond the dense inertia "
+        # a tiny maxh overflows the estimate: say how large, not "inf"
+        count = f"about {estimate:.3g}" if math.isfinite(estimate) else "more than 1e308"
+        raise ValueError(f"--maxh {maxh:.3g} would mesh the cell with {count} dofs, beyond the dense inertia "
                          f"count's {MAX_DENSE_DOFS}: pass a larger --maxh")
     # a bracket narrower than ~1e-10 of its end cannot be bisected in doubles (the loop would never stop)
     if not (math.isfinite(args.rtol) and 1e-10 <= args.rtol < 1):
