@@ -50,6 +50,9 @@ def job_log(snakemake) -> logging.Logger:
 
     def log_end():
         if not state["failed"]:
+            from .runs import record_sizes  # the sizes the start-up's damage check compares (rtgel.runs)
+
+            record_sizes(snakemake.output)
             peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
             log.info("done: %s; %.2f s CPU, peak memory %.0f MB", ", ".join(map(str, snakemake.output)),
                      time.process_time() - state["cpu"], peak_mb)

@@ -192,15 +192,55 @@ def file_damage(path) -> str | None:
     return check(path) if check is not None else None
 
 
+#: The size each job wrote of each of its outputs (record_sizes), one small file per output: a copy
+#: cut short where its format cannot tell (a table cut at a line end) is found against it.
+SIZE_RECORDS = Path(".snakemake") / "rtgel-sizes"
+
+
+def _size_record(path, workdir=".") -> Path:
+    relative = Path(f"{path}.size")
+    if relative.is_absolute():  # an output outside the working folder: its record still inside it
+        relative = relative.relative_to(relative.anchor)
+    return Path(workdir) / SIZE_RECORDS / relative
+
+
+def record_sizes(outputs, workdir=".") -> None:
+    """Record the size of each of a finished job's `outputs` (paths relative to `workdir`), written
+    under a temporary name and renamed, so that a record is whole or absent (size_damage reads them)."""
+    for path in map(str, outputs):
+        full = Path(workdir) / path
+        if full.is_file():
+            record = _size_record(path, workdir)
+            record.parent.mkdir(parents=True, exist_ok=True)
+            part = record.with_name(f".{record.name}.{os.getpid()}.part")
+            part.write_text(f"{full.stat().st_size}\n")
+            part.replace(record)
+
+
+def size_damage(path, workdir=".") -> str | None:
+    """Why the output `path` is damaged by its size: it differs from the size its job wrote
+    (record_sizes), or None (the same size, or no record: a file of a run before the records)."""
+    try:
+        written = int(_size_record(path, workdir).read_text())
+    except (OSError, ValueError):
+        return None
+    size = (Path(workdir) / path).stat().st_size
+    if size != written:
+        return f"{'truncated' if size < written else 'grown'}: {size} of the {written} bytes its job wrote"
+    return None
+
+
 def damaged_files(products, workdir=".") -> list[tuple[str, str]]:
     """(path, reason) of each damaged file among `products`, the files the workflow makes (paths
     relative to `workdir`), sorted by path; one that does not exist or is no regular file is not judged.
-    Only the workflow's own files are judged: a file of the user's under results/ is left alone."""
+    Only the workflow's own files are judged: a file of the user's under results/ is left alone. The
+    check of its kind comes first (file_damage), then its size against the one its job wrote
+    (size_damage), which finds what the format cannot: a table cut at a line end."""
     damaged = []
     for path in sorted(set(map(str, products))):
         full = Path(workdir) / path
         if full.is_file():
-            reason = file_damage(full)
+            reason = file_damage(full) or size_damage(path, workdir)
             if reason is not None:
                 damaged.append((path, reason))
     return damaged

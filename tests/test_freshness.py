@@ -22,7 +22,7 @@ from conftest import run_snakemake
 from rtgel.datasets import read_dataset, write_dataset
 from rtgel.measurements import MeasurementError
 from rtgel.archive import write_archive
-from rtgel.runs import (REMAKE_RECORD, dataset_damage, file_checksums, file_damage, files_to_remake,
+from rtgel.runs import (REMAKE_RECORD, damaged_files, dataset_damage, file_checksums, file_damage, files_to_remake,
                         remove_damaged_files, run_dag_settings)
 
 OLD = 946684800  # 1 January 2000: an mtime older than any output
@@ -249,6 +249,50 @@ def test_a_truncated_table_is_remade_before_the_rule_that_reads_it(tmp_path, tin
     rerun = run_snakemake(tmp_path, tiny, target)
     assert "removed results/fits/beta.csv: truncated" in rerun.stderr, rerun.stderr[-3000:]
     assert file_damage(table) is None
+    pd.testing.assert_frame_equal(pd.read_csv(tmp_path / target), before, rtol=1e-9)
+
+
+def test_a_copy_cut_where_its_format_cannot_tell_is_found_by_the_size_its_job_wrote(tmp_path):
+    """A table cut at a line end reads as a shorter table (no format check can see it); against the size
+    its job recorded it is found, and so is a file that grew. Without a record (a file of a run before the
+    records) only the format check judges; an output named by an absolute path keeps its record inside
+    the working folder."""
+    from rtgel.runs import SIZE_RECORDS, record_sizes, size_damage
+
+    table = tmp_path / "results/fits/beta.csv"
+    table.parent.mkdir(parents=True)
+    table.write_text("a,b\n1,2\n3,4\n")
+    assert damaged_files(["results/fits/beta.csv"], tmp_path) == []  # no record: the format passes it
+    record_sizes(["results/fits/beta.csv"], workdir=tmp_path)
+    assert damaged_files(["results/fits/beta.csv"], tmp_path) == []
+    table.write_text("a,b\n1,2\n")  # cut at a line end: a well-formed table
+    assert file_damage(table) is None
+    assert damaged_files(["results/fits/beta.csv"], tmp_path) == [
+        ("results/fits/beta.csv", "truncated: 8 of the 12 bytes its job wrote")]
+    table.write_text("a,b\n1,2\n3,4\n5,6\n")
+    assert size_damage("results/fits/beta.csv", tmp_path) == "grown: 16 of the 12 bytes its job wrote"
+    outside = tmp_path / "elsewhere.nc"
+    outside.write_bytes(b"x")
+    record_sizes([str(outside)], workdir=tmp_path)
+    assert (tmp_path / SIZE_RECORDS / f"{str(outside).lstrip('/')}.size").read_text() == "1\n"
+
+
+@pytest.mark.slow
+def test_a_table_cut_at_a_line_end_is_found_and_remade(tmp_path, tiny):
+    """The probe a format check cannot answer: results/fits/beta.csv cut to its header and first row, at a line
+    end, with what reads it (summary.csv) up to date. Found against the size its job wrote, removed, remade
+    with what reads it; the summary is that of the first run (the same fit, tolerance for its rounding)."""
+    tiny["fit"].update(use_fem=False, beta_source="shapes")
+    target, table = "results/fits/summary.csv", tmp_path / "results/fits/beta.csv"
+    run_snakemake(tmp_path, tiny, target)
+    before = pd.read_csv(tmp_path / target)
+    data = table.read_bytes()
+    cut = b"".join(data.splitlines(keepends=True)[:2])
+    table.write_bytes(cut)
+    assert file_damage(table) is None  # a well-formed, shorter table
+    rerun = run_snakemake(tmp_path, tiny, target)
+    assert f"removed results/fits/beta.csv: truncated: {len(cut)} of the {len(data)} bytes its job wrote" in rerun.stderr, rerun.stderr[-3000:]
+    assert table.read_bytes() == data
     pd.testing.assert_frame_equal(pd.read_csv(tmp_path / target), before, rtol=1e-9)
 
 
