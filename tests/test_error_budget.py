@@ -73,7 +73,8 @@ def test_a_surface_stiffer_in_alpha_moves_G_by_its_scale_and_the_default_by_noth
     assert stiff.delta_low_percent == stiff.delta_high_percent
     assert stiff.delta_low_percent == pytest.approx(100 * (1 / s - 1), abs=100 * FIT_RTOL)
     assert stiff.G_Pa * s == pytest.approx(stiff.G_reference_Pa, rel=FIT_RTOL)
-    assert same.delta_low_percent == 0.0  # the same surface, the same fit: exact
+    # the same surface refitted: zero but for the fit's last bits (new arrays may take other SIMD paths)
+    assert same.delta_low_percent == pytest.approx(0.0, abs=1e-9)
     assert stiff.only_valid_points == same.only_valid_points == POINTS_VALID
 
 
