@@ -24,7 +24,7 @@ import os
 import re
 from pathlib import Path
 
-from .datasets import is_temporary
+from .datasets import atomic_path, is_temporary
 
 #: The file whose shared lock every running workflow in the folder holds.
 RUN_LOCK = Path(".snakemake") / "rtgel-run.lock"
@@ -205,16 +205,13 @@ def _size_record(path, workdir=".") -> Path:
 
 
 def record_sizes(outputs, workdir=".") -> None:
-    """Record the size of each of a finished job's `outputs` (paths relative to `workdir`), written
-    under a temporary name and renamed, so that a record is whole or absent (size_damage reads them)."""
+    """Record the size of each of a finished job's `outputs` (paths relative to `workdir`), each written
+    atomically (rtgel.datasets.atomic_path), so that a record is whole or absent (size_damage reads them)."""
     for path in map(str, outputs):
         full = Path(workdir) / path
         if full.is_file():
-            record = _size_record(path, workdir)
-            record.parent.mkdir(parents=True, exist_ok=True)
-            part = record.with_name(f".{record.name}.{os.getpid()}.part")
-            part.write_text(f"{full.stat().st_size}\n")
-            part.replace(record)
+            with atomic_path(_size_record(path, workdir)) as tmp:
+                Path(tmp).write_text(f"{full.stat().st_size}\n")
 
 
 def size_damage(path, workdir=".") -> str | None:
@@ -279,10 +276,8 @@ def files_to_remake(removed, products, workdir=".", dry_run=False) -> list[str]:
     earlier = [p for p in earlier if isinstance(p, str) and p in products and not (workdir / p).exists()]
     remake = sorted(set(earlier) | {str(p) for p in removed if str(p) in products})
     if not dry_run and (remake or record.exists()):
-        record.parent.mkdir(parents=True, exist_ok=True)
-        part = record.with_name(f".{record.name}.{os.getpid()}.part")
-        part.write_text(json.dumps(remake))
-        part.replace(record)
+        with atomic_path(record) as tmp:
+            Path(tmp).write_text(json.dumps(remake))
     return remake
 
 
