@@ -21,10 +21,10 @@ import numpy as np
 import yaml
 
 from .. import calibration, model, params, stats
-from ..measurements import MeasurementError, require_regular_file
+from ..measurements import require_regular_file
 from .fit import DEFAULTS, check_process
 from .options import (acceleration, beta_exponent, alpha_tilde, capillary_length_mm, cut, density, height_mm, level, log_median, log_sd,
-                      modulus, number, radius, relative_error, speed, surface_tension)
+                      modulus, named_by, number, radius, relative_error, speed, surface_tension)
 
 DEFAULT_FEM = "results/fem/lambda_alpha.nc"
 DEFAULT_SHAPES = "results/shapes/shapes.nc"
@@ -98,10 +98,8 @@ def _fem_surface(path, required=True):
 def _require_regular(path, option, what):
     """A ValueError naming `option` when `path` exists but is no regular file (a FIFO, a device, a
     folder: rtgel.measurements.require_regular_file, by stat, without opening it)."""
-    try:
+    with named_by(option):
         require_regular_file(path, what)
-    except MeasurementError as exc:
-        raise ValueError(f"{option} {exc}") from None
 
 
 def _surface(args):

@@ -26,8 +26,8 @@ import numpy as np
 from .. import model, params, stats
 from ..estimates import outlier_text, outliers, require_estimate
 from ..fits import MODELS, PatternFit, fit_pattern, one_sided_note
-from ..measurements import MIN_FIT_HEIGHTS, MeasurementError, read_heights
-from .options import (acceleration, beta_exponent, capillary_length_mm, cut, density, level, log_median, log_sd, number, radius, speed,
+from ..measurements import MIN_FIT_HEIGHTS, read_heights
+from .options import (acceleration, beta_exponent, capillary_length_mm, cut, density, level, log_median, log_sd, named_by, number, radius, speed,
                       surface_tension)
 
 # Paper defaults: VPS-8 on the R = 63.6 mm cylinder at Omega1 = 400 rpm (Materials and Methods, Fig. 4).
@@ -112,10 +112,8 @@ def fit_hairs(args) -> PatternFit:
     if args.drops is not None:
         if args.mu is not None or args.sigma is not None:
             raise ValueError("pass either --drops (mu, sigma fitted jointly) or --mu/--sigma (held fixed), not both")
-        try:
+        with named_by("--drops"):  # named by its option: the positional file is the hairs
             drops = read_heights(args.drops, column=args.drops_column, unit=args.drops_unit, lc_m=lc, min_count=MIN_FIT_HEIGHTS)
-        except MeasurementError as exc:  # named by its option: the positional file is the hairs
-            raise ValueError(f"--drops {exc}") from None
         pf = fit_pattern(y, args.beta, lc, g, args.rho, drops=drops, cut=cut, level=args.level, **model)
     else:
         mu = stats.PAPER_MU if args.mu is None else args.mu

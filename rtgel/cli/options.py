@@ -15,6 +15,7 @@ directory, FIFO or device, or a file in no existing folder, is refused before th
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 from pathlib import Path
 
@@ -96,19 +97,29 @@ def require_output_apart(output, option, inputs):
                              "what is compared (choose a file outside it)")
 
 
+@contextlib.contextmanager
+def named_by(option, hint=""):
+    """Re-raise a MeasurementError of what the block reads (its message begins with the file) as a
+    ValueError that begins with `option`, so that the user sees which option named the file."""
+    from ..measurements import MeasurementError
+
+    try:
+        yield
+    except MeasurementError as exc:
+        raise ValueError(f"{option} {exc}{hint}") from None
+
+
 def require_output_file(output, option):
     """ValueError naming `option` when the output path cannot become a file: an existing directory, FIFO,
     socket or device (the report is renamed into place, rtgel.datasets.atomic_path), or a path in a folder
     that does not exist. Checked by stat before the command's work, so that no comparison is made for
     nothing."""
-    from ..measurements import MeasurementError, require_regular_file
+    from ..measurements import require_regular_file
 
     out = Path(output)
     if os.path.lexists(out):
-        try:
+        with named_by(option, " (choose a file name)"):
             require_regular_file(out, "report")
-        except MeasurementError as exc:
-            raise ValueError(f"{option} {exc} (choose a file name)") from None
     elif not out.parent.is_dir():
         why = f"{out.parent} is not a folder" if os.path.lexists(out.parent) else f"the folder {out.parent} does not exist"
         raise ValueError(f"{option} {output}: {why}")
