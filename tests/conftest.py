@@ -75,3 +75,12 @@ def run_snakemake(workdir: Path, config: dict, *args: str, check: bool = True) -
 def tiny():
     """A fresh copy of the tiny configuration."""
     return tiny_config()
+
+
+@pytest.fixture(scope="module")
+def one_ngsolve_thread():
+    """NGSolve's task manager on one thread for a module's solves, as the FEM jobs run by default
+    (fem.threads: 1); the FEM test modules ask for it with pytest.mark.usefixtures."""
+    import ngsolve as ng
+
+    ng.SetNumThreads(1)

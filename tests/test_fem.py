@@ -25,9 +25,7 @@ def eq3(alpha, beta):
     return float(max(r.real for r in roots if abs(r.imag) < 1e-9))
 
 
-@pytest.fixture(scope="module", autouse=True)
-def one_thread():
-    ng.SetNumThreads(1)
+pytestmark = pytest.mark.usefixtures("one_ngsolve_thread")
 
 
 @pytest.fixture(scope="module")

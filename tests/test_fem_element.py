@@ -22,9 +22,7 @@ ALPHAS = alpha_grid(6.0, 0.5)
 VARIANTS = {"th": ("taylor_hood", False), "p2b": ("p2bubble_p1disc", True), "p2b_full": ("p2bubble_p1disc", False)}
 
 
-@pytest.fixture(scope="module", autouse=True)
-def one_thread():
-    ng.SetNumThreads(1)
+pytestmark = pytest.mark.usefixtures("one_ngsolve_thread")
 
 
 def _run(h0, element, condense):

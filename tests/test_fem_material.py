@@ -35,9 +35,7 @@ LAWS = {
 KAPPA = 1e6
 
 
-@pytest.fixture(scope="module", autouse=True)
-def one_thread():
-    ng.SetNumThreads(1)
+pytestmark = pytest.mark.usefixtures("one_ngsolve_thread")
 
 
 def nominal_stress(material, lam):

@@ -21,9 +21,7 @@ COARSE3 = MeshSpec(maxh_rel=0.3, maxh_max=0.4, refine_foot=0.5, refine_tip=0.5, 
 ALPHAS = alpha_grid(4.0, 0.5)
 
 
-@pytest.fixture(scope="module", autouse=True)
-def one_thread():
-    ng.SetNumThreads(1)
+pytestmark = pytest.mark.usefixtures("one_ngsolve_thread")
 
 
 @pytest.fixture(scope="module")
