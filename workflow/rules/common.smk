@@ -1,6 +1,8 @@
 # Paths, config cross-checks and the input/param functions shared by the rules.
 # The config's logic (cross-checks, process parameters, data sets) is tested Python in rtgel.config.
 
+import functools
+
 from rtgel.runs import file_checksums
 from rtgel.config import (
     check_config,
@@ -209,6 +211,7 @@ def _job_making(path, products):
     return None
 
 
+@functools.cache  # asked for at start-up and by the archive's input: collected once, after every rule is read
 def workflow_products():
     """Every file under results/ that the workflow makes with this config: the outputs of its jobs.
 
@@ -231,7 +234,7 @@ def workflow_products():
         if job is not None:
             producer, wildcards = job
             jobs.update(str(o.apply_wildcards(wildcards)) if wildcards else str(o) for o in producer.output)
-    return jobs
+    return frozenset(jobs)
 
 
 def dataset_targets():
