@@ -140,6 +140,12 @@ fem:
     root_zone_z: 0.0
     refine_root_zone: 1.0
     root_zone_hmin: 0.0
+    # base zone r <= base_zone_r, z <= base_zone_z (l_c, the film's surface at z = 0): the bonded film and the
+    # drop's base under the hair, drawn into it at large alpha, meshed at base_zone_h (l_c). Off when left out
+    # (as here); configs/fem_reach.yaml sets it (docs/physics.md#the-base-zone), e.g.
+    #   base_zone_r: 1.5
+    #   base_zone_z: 0.05
+    #   base_zone_h: 0.025
   # Mixed element: p2bubble_p1disc (P2 + cubic bubbles / discontinuous P1, locally incompressible:
   # element-mean J = 1, where Taylor-Hood's spans [0.08, 2.8] at alpha = 10 for h0 = 1 l_c) or
   # taylor_hood (P2/P1), measured in docs/physics.md#incompressibility.

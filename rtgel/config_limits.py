@@ -79,7 +79,7 @@ def load_points(alpha_max, alpha_step, key, limit) -> int:
 
 def cell_elements(mesh, h0, film_height, radius) -> float:
     """Estimated triangles of the axisymmetric cell of a drop h0 (rtgel.fem.cell.build_cell's sizes):
-    the drop at its element size, the film at its own, the root zone at its own."""
+    the drop at its element size, the film at its own, the root zone and the base zone at theirs."""
     h_drop = min(mesh["maxh_max"], max(mesh["maxh_min"], mesh["maxh_rel"] * h0))
     h_film = min(h_drop, film_height / mesh["film_layers"])
     n = DROP_AREA_PER_H0 * h0 / h_drop**2 + radius * film_height / h_film**2
@@ -87,6 +87,9 @@ def cell_elements(mesh, h0, film_height, radius) -> float:
     if zone_r > 0 and zone_z > 0 and mesh.get("refine_root_zone", 1.0) < 1:
         h_zone = max(mesh["refine_root_zone"] * h_drop, mesh.get("root_zone_hmin", 0.0))
         n += zone_r * h0 * (zone_z * h0 + film_height) / h_zone**2
+    base_r, base_h = mesh.get("base_zone_r", 0.0), mesh.get("base_zone_h", 0.0)
+    if base_r > 0 and base_h > 0:
+        n += base_r * (mesh.get("base_zone_z", 0.0) + film_height) / base_h**2
     return TRIANGLES_PER_AREA * n
 
 

@@ -86,3 +86,46 @@ def test_root_zone_refines_only_the_root(drop):
     assert count_inside(fine) > 1.5 * count_inside(plain)
     volume = 2 * np.pi * ng.Integrate(ng.x * ng.dx, fine)
     assert volume == pytest.approx(drop.volume + np.pi * CELL_RADIUS**2 * FILM_HEIGHT, rel=2e-5)
+
+
+def _edges_inside(mesh, r_max, z_max):
+    """Longest edge of each element whose centroid lies in r <= r_max, z <= z_max, and of the others."""
+    inside, outside = [], []
+    for el in mesh.Elements(ng.VOL):
+        p = np.array([mesh.vertices[v.nr].point for v in el.vertices])
+        longest = max(np.linalg.norm(p[i] - p[j]) for i, j in ((0, 1), (1, 2), (2, 0)))
+        c = p.mean(axis=0)
+        (inside if c[0] <= r_max and c[1] <= z_max else outside).append(longest)
+    return np.array(inside), np.array(outside)
+
+
+def test_base_zone_meshes_the_film_under_the_hair_at_its_size(drop):
+    """The base zone (sizes in l_c, not relative to h0) gives the film and the drop's base in
+    r <= base_zone_r, z <= base_zone_z elements of about base_zone_h (netgen's restriction is the
+    edge length it aims at: the median longest edge within 1.3 h, none beyond 2 h), while elsewhere
+    the coarse spec's sizes stay; and it leaves the geometry alone: the cell volume still matches the independent ODE
+    integration (rtgel.pendant) plus the film cylinder."""
+    import dataclasses
+
+    zoned = dataclasses.replace(COARSE, base_zone_r=1.0, base_zone_z=0.05, base_zone_h=0.02)
+    fine = drop_cell(drop, spec=zoned).mesh
+    inside, outside = _edges_inside(fine, 0.9, 0.04)
+    plain_inside, _ = _edges_inside(drop_cell(drop, spec=COARSE).mesh, 0.9, 0.04)
+    assert np.median(inside) <= 1.3 * 0.02 and inside.max() <= 2 * 0.02, (np.median(inside), inside.max())
+    assert np.median(plain_inside) > 2 * 0.02  # the coarse spec alone does not mesh it that fine
+    assert np.median(outside) > 3 * 0.02  # the zone is local
+    volume = 2 * np.pi * ng.Integrate(ng.x * ng.dx, fine)
+    assert volume == pytest.approx(drop.volume + np.pi * CELL_RADIUS**2 * FILM_HEIGHT, rel=2e-5)
+
+
+def test_base_zone_off_leaves_the_mesh_as_it_was(drop):
+    """base_zone_r = 0 (config.yaml's default) is the mesh without the zone, vertex for vertex."""
+    import dataclasses
+
+    off = dataclasses.replace(COARSE, base_zone_r=0.0, base_zone_z=0.05, base_zone_h=0.02)
+    a, b = drop_cell(drop, spec=COARSE).mesh, drop_cell(drop, spec=off).mesh
+    assert a.nv == b.nv and a.ne == b.ne
+    pa = np.array([v.point for v in a.vertices])
+    pb = np.array([v.point for v in b.vertices])
+    # the same meshing call in one process; a tolerance all the same, far below any element size
+    np.testing.assert_allclose(pa, pb, rtol=0, atol=1e-12)

@@ -90,6 +90,9 @@ def test_the_checks_of_the_sizes_allow_the_shipped_and_a_fine_mesh():
     ({"maxh_rel": 0.05, "maxh_max": 0.05, "maxh_min": 0.02}, 1.0),
     ({"maxh_rel": 0.05, "maxh_max": 0.05, "maxh_min": 0.02}, 2.1),
     ({"maxh_rel": 0.04, "maxh_max": 0.04, "maxh_min": 0.02, "film_layers": 2}, 0.25),
+    # configs/fem_reach.yaml's mesh with a base zone four times finer than it ships: the zone dominates
+    ({"maxh_rel": 0.225, "maxh_max": 0.375, "maxh_min": 0.075, "base_zone_r": 1.5, "base_zone_z": 0.05,
+      "base_zone_h": 0.025 / 4}, 1.0),
 ])
 def test_the_mesh_estimate_is_within_a_factor_two_of_netgens_mesh(spec, h0):
     """Independent of the estimate: the triangles netgen actually makes for the drop's cell (rtgel.fem.cell)

@@ -12,7 +12,9 @@ instability). Here it is built as a netgen.occ 2D face in the (r, z) half plane,
   Named points: ``tip`` (0, h0) and ``edge`` (cell radius, 0), where the stretch is read off.
 * The profile is a smooth spline through the drop's points, so that curved (order > 1) elements
   follow it; the mesh is refined near the foot (strain concentrates where the profile meets the
-  film) and near the tip, and the film gets at least ``film_layers`` elements across.
+  film) and near the tip, and the film gets at least ``film_layers`` elements across. Optionally a
+  root zone (sizes relative to h0) and a base zone (the film and the drop's base under the hair, in
+  l_c) get finer elements of their own.
 
 Mesh sizes are relative: the element size in the drop is ``maxh_rel`` times the drop height h0
 (capped by ``maxh_max``), so flat drops and tall drops get comparable resolution.
@@ -58,6 +60,13 @@ class MeshSpec:
     root_zone_z: float = 0.0
     refine_root_zone: float = 1.0
     root_zone_hmin: float = 0.0
+    #: the base zone, r <= base_zone_r and -film_height <= z <= base_zone_z (l_c, not relative to h0):
+    #: the bonded film and the drop's base above it under the hair, where the film is drawn into the
+    #: hair at large alpha with the bonded base held still (docs/physics.md#the-base-zone), gets
+    #: elements of size base_zone_h (l_c); base_zone_r = 0 switches it off
+    base_zone_r: float = 0.0
+    base_zone_z: float = 0.0
+    base_zone_h: float = 0.0
 
     def refined(self, factor: float) -> "MeshSpec":
         """The same spec with every element size divided by `factor` (for convergence studies)."""
@@ -66,6 +75,7 @@ class MeshSpec:
         d["maxh_max"] /= factor
         d["maxh_min"] /= factor
         d["root_zone_hmin"] /= factor
+        d["base_zone_h"] /= factor
         d["film_layers"] = max(1, int(round(self.film_layers * factor)))
         return MeshSpec(**d)
 
@@ -159,18 +169,25 @@ def root_zone_size(h0, film_height, spec: MeshSpec):
     return spec.root_zone_r * h0, spec.root_zone_z * h0, h
 
 
+def base_zone_size(film_height, spec: MeshSpec):
+    """(r_max, z_max, h) of the base zone's size restriction (l_c), or None when it is off."""
+    if spec.base_zone_r <= 0 or spec.base_zone_h <= 0:
+        return None
+    return spec.base_zone_r, spec.base_zone_z, spec.base_zone_h
+
+
 def meshing_parameters(h0, film_height, h_drop, spec: MeshSpec, grading=0.3):
-    """Netgen meshing parameters: global size h_drop, and the root zone's local size."""
+    """Netgen meshing parameters: global size h_drop, and the local sizes of the root zone and the base zone."""
     from netgen.meshing import MeshingParameters
 
     mp = MeshingParameters(maxh=h_drop, grading=grading)
-    zone = root_zone_size(h0, film_height, spec)
-    if zone is not None:
-        r_max, z_max, h = zone
-        # a grid of point restrictions at spacing h covers the rectangle (the grading extends it)
-        for r in np.linspace(0.0, r_max, max(2, int(np.ceil(r_max / h)) + 1)):
-            for z in np.linspace(-film_height, z_max, max(2, int(np.ceil((z_max + film_height) / h)) + 1)):
-                mp.RestrictH(float(r), float(z), 0.0, float(h))
+    for zone in (root_zone_size(h0, film_height, spec), base_zone_size(film_height, spec)):
+        if zone is not None:
+            r_max, z_max, h = zone
+            # a grid of point restrictions at spacing h covers the rectangle (the grading extends it)
+            for r in np.linspace(0.0, r_max, max(2, int(np.ceil(r_max / h)) + 1)):
+                for z in np.linspace(-film_height, z_max, max(2, int(np.ceil((z_max + film_height) / h)) + 1)):
+                    mp.RestrictH(float(r), float(z), 0.0, float(h))
     return mp
 
 

@@ -223,6 +223,9 @@ properties:
           root_zone_z: {type: number, minimum: 0}
           refine_root_zone: {type: number, exclusiveMinimum: 0, maximum: 1}
           root_zone_hmin: {type: number, minimum: 0}
+          base_zone_r: {type: number, minimum: 0, description: "base zone's radius (l_c): the film and the drop's base under the hair get elements of base_zone_h; 0 switches it off"}
+          base_zone_z: {type: number, minimum: 0, description: "base zone's top above the film's surface (l_c)"}
+          base_zone_h: {type: number, minimum: 0, description: "element size in the base zone (l_c)"}
       element:
         enum: [taylor_hood, p2bubble_p1disc, p3bubble_p2disc]
         default: taylor_hood
