@@ -7,7 +7,7 @@ import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = ["rtgel", "scripts", "tests", "workflow", "benchmarks", "docs", "data"]
+SOURCES = ["rtgel", "scripts", "tests", "workflow", "benchmarks", "docs", "data", "configs"]
 TOP_FILES = ["README.md", "config.yaml", "Snakefile"]
 POINTER = re.compile(r"docs/([A-Za-z0-9_-]+\.md)(#[A-Za-z0-9_-]+)?")
 
