@@ -172,13 +172,15 @@ def test_duplicate_list_entries_are_refused(path, value):
     (lambda c: c["fem"].update(save_alpha=[1.25]), ["fem.save_alpha[0]", "requested alphas"]),
     (lambda c: c["fem"]["mesh"].update(maxh_min=1.0), ["fem.mesh.maxh_min", "maxh_max"]),
     (lambda c: c["fem"].update(element="p3bubble_p2disc"), ["fem.mesh.order", "p3bubble_p2disc", "must be 3"]),
+    (lambda c: c["fem"]["mesh"].update(base_zone_r=1.5, base_zone_z=0.05), ["fem.mesh.base_zone_h", "base_zone_r"]),
+    (lambda c: c["fem"]["mesh"].update(base_zone_r=1.5, base_zone_h=0.0), ["fem.mesh.base_zone_h", "positive"]),
     (lambda c: c["shapes"].update(h0_over_lc=[0.5, 3.0]), ["3.0", "maximum"]),
 ])
 def test_fem_and_shape_settings_that_a_job_would_drop_or_fail_on(edit, words):
     """Before: the alpha grid failed in every FEM job, an off-grid save alpha was silently not saved, a floor
     above the cap was silently ignored, a drop above the stability limit failed in the shapes job, the
     order-3 element on an order-2 mesh failed in every FEM job (the schema takes the element: the
-    refusal is the cross-check's, by key)."""
+    refusal is the cross-check's, by key), a base zone with a radius but no element size was left out."""
     cfg = tiny_config()
     edit(cfg)
     msg = refusal(cfg)

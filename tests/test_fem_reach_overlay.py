@@ -42,4 +42,3 @@ def test_the_overlay_is_mesh_converged_at_small_alpha():
         lam.append(float(ds.stretch.sel(alpha=2.0)))
     assert lam[0] == pytest.approx(lam[1], rel=2e-5), lam
     assert lam[0] > 1.05  # the drop is stretched: alpha = 2 is no trivial state
-
