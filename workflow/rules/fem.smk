@@ -13,6 +13,10 @@ rule fem:
         f"{FEM_CURVES}/{{key}}.nc",
     log:
         f"{LOGS}/fem/{{key}}.log",
+    # the family's curves are the longest chain of `figures` (shapes, fem, fem_collect, the fits, the
+    # figures that read them): on few cores they go before the short jobs that wait for nothing of
+    # theirs, which then fill the cores while the fits run
+    priority: 10
     params:
         fem=without_threads("fem"),
     threads: config["fem"]["threads"]
