@@ -501,10 +501,9 @@ def _check_fem(cfg):
     mesh = fem["mesh"]
     if mesh["maxh_min"] > mesh["maxh_max"]:
         raise ValueError(f"config: fem.mesh.maxh_min ({mesh['maxh_min']}) must not exceed fem.mesh.maxh_max ({mesh['maxh_max']})")
-    given = {k: mesh[k] for k in ("base_zone_r", "base_zone_z", "base_zone_h") if k in mesh}
-    if given.get("base_zone_r", 0) > 0 and given.get("base_zone_h", 0) <= 0:
+    if mesh.get("base_zone_r", 0) > 0 and mesh.get("base_zone_h", 0) <= 0:
         # a zone with a radius but no element size would be left out silently
-        raise ValueError(f"config: fem.mesh.base_zone_r = {given['base_zone_r']} asks for a base zone, so "
+        raise ValueError(f"config: fem.mesh.base_zone_r = {mesh['base_zone_r']} asks for a base zone, so "
                          f"fem.mesh.base_zone_h (its element size, l_c) must be given and positive")
     element = fem.get("element", "taylor_hood")
     if element == "p3bubble_p2disc" and mesh["order"] != 3:
