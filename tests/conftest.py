@@ -20,6 +20,16 @@ def load_config() -> dict:
         return yaml.safe_load(f)
 
 
+def overlaid_config(overlay: Path) -> dict:
+    """The shipped config.yaml with an overlay (configs/*.yaml) merged over it, as `--configfile` merges
+    it (snakemake.utils.update_config)."""
+    from snakemake.utils import update_config
+
+    cfg = load_config()
+    update_config(cfg, yaml.safe_load(Path(overlay).read_text()))
+    return cfg
+
+
 def tiny_config() -> dict:
     """The shipped config cut down so that the whole workflow runs in seconds.
 

@@ -330,15 +330,12 @@ def test_the_shipped_overlays_pass_merged_as_configfile_merges_them():
     `--configfile` merges it (snakemake.utils.update_config, the merge the Snakefile uses), passes the
     start-up checks (the schema refuses a misspelt key in `fem` and its subsections) and changes the
     config: an overlay that merged to config.yaml itself would be no preset."""
-    from snakemake.utils import update_config
-
-    from conftest import load_config
+    from conftest import load_config, overlaid_config
 
     overlays = sorted((ROOT / "configs").glob("*.yaml"))
     assert overlays
     for path in overlays:
-        cfg = load_config()
-        update_config(cfg, yaml.safe_load(path.read_text()))
+        cfg = overlaid_config(path)
         assert cfg != load_config(), path.name
         start_up(cfg)
 

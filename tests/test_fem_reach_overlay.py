@@ -7,13 +7,10 @@ h0 = l_c, a short alpha grid without refinement, one thread.
 """
 
 import pytest
-import yaml
 
 ng = pytest.importorskip("ngsolve")
 
-from snakemake.utils import update_config  # noqa: E402
-
-from conftest import ROOT, load_config  # noqa: E402
+from conftest import ROOT, overlaid_config  # noqa: E402
 from rtgel.config import solve_drop_settings  # noqa: E402
 from rtgel.fem.curves import alpha_grid, solve_drop  # noqa: E402
 from rtgel.pendant import pendant_drop  # noqa: E402
@@ -23,9 +20,7 @@ pytestmark = [pytest.mark.usefixtures("one_ngsolve_thread"), pytest.mark.slow]
 
 def overlay_fem():
     """config.yaml's fem section with configs/fem_reach.yaml merged over it, as --configfile merges it."""
-    cfg = load_config()
-    update_config(cfg, yaml.safe_load((ROOT / "configs" / "fem_reach.yaml").read_text()))
-    return cfg["fem"]
+    return overlaid_config(ROOT / "configs" / "fem_reach.yaml")["fem"]
 
 
 def test_the_overlay_is_mesh_converged_at_small_alpha():
