@@ -170,11 +170,19 @@ def test_sigkill_of_snakemake_alone_case(tmp_path, reference):
 def test_second_run_while_one_is_alive_case(tmp_path, reference):
     """Probe: a plain `snakemake` started while another runs in the folder must not take the live
     run's locks for a killed run's: it stops at Snakemake's lock, removing nothing, and the first
-    run completes with the uninterrupted run's files."""
+    run completes with the uninterrupted run's files.
+
+    The first run is held (SIGSTOP to its group) while the second starts: a stopped process is
+    alive and keeps its locks, and without the hold a loaded machine could finish the first run's
+    FEM and figure jobs during the second's start-up, which then finds nothing to do."""
     proc = start(tmp_path, stretching_config())
     try:
         wait_for(proc, lambda: (tmp_path / FEM_LOG).exists())
-        second = run_snakemake(tmp_path, stretching_config(), TARGET, check=False)
+        os.killpg(proc.pid, signal.SIGSTOP)
+        try:
+            second = run_snakemake(tmp_path, stretching_config(), TARGET, check=False)
+        finally:
+            os.killpg(proc.pid, signal.SIGCONT)
         assert second.returncode != 0 and "Directory cannot be locked" in second.stdout + second.stderr
         assert "left by a run that was killed" not in second.stdout + second.stderr
         assert proc.wait(timeout=300) == 0
