@@ -4,7 +4,8 @@ leaves no partial or hidden file, and gives the files an uninterrupted run gives
 Real signals on a real (tiny) workflow: Snakemake runs in its own session, as from a terminal, and
 the signal goes to its process group (what Ctrl-C, or `kill -9` of the group, does) or to the
 Snakemake process alone. The moment is found by polling the folder (a job's log, a temporary
-appearing), not by a fixed sleep. The target, Fig. 2B-C, runs the FEM job fem_figure_stretching
+appearing), not by a fixed sleep, and the group is held (SIGSTOP) from that moment until the signal
+is sent (interrupt), so that a loaded machine does not move the moment. The target, Fig. 2B-C, runs the FEM job fem_figure_stretching
 and then the figure job, which writes a PDF, a PNG and a table.
 """
 
@@ -30,7 +31,8 @@ FEM_LOG = "results/logs/fem_figure_stretching.log"
 
 
 def stretching_config() -> dict:
-    """The tiny config with two drops and two speed steps in Fig. 2B-C: about 15 s of FEM."""
+    """The tiny config with two drops and two speed steps in Fig. 2B-C: the FEM job takes about 2 s
+    of CPU, and its dataset is there some 4 s after its log appears (measured on an idle machine)."""
     cfg = tiny_config()
     cfg["figures"]["stretching"].update(h0_over_lc=[0.75, 1.25], omega_steps_rpm=[600.0, 800.0], n_omega=5)
     cfg["plotting"]["stretching"]["shown_h0_over_lc"] = 1.25
@@ -72,8 +74,14 @@ def wait_for(proc: subprocess.Popen, condition, timeout=120.0) -> None:
 
 
 def interrupt(proc: subprocess.Popen, sig: int, group: bool = True) -> None:
-    """Send `sig` to Snakemake's process group (or Snakemake alone) and wait until Snakemake is gone."""
+    """Send `sig` to Snakemake's process group (or Snakemake alone) and wait until Snakemake is gone.
+
+    The group is stopped (SIGSTOP) first and continued after `sig` is sent, so that `sig` lands at
+    the moment the poll found: on a loaded machine the jobs would otherwise run on between the poll
+    and the signal, and the FEM job (a few seconds) or a figure's write could finish in between."""
+    os.killpg(proc.pid, signal.SIGSTOP)
     (os.killpg if group else os.kill)(proc.pid, sig)
+    os.killpg(proc.pid, signal.SIGCONT)
     try:
         proc.wait(timeout=60)
     finally:
@@ -124,7 +132,9 @@ def test_sigint_while_figure_is_written_case(tmp_path, reference):
     assert all(present) or not any(present), dict(zip(FIGURE, present))
     assert temporaries(tmp_path) == []  # the job removed its own temporaries on the way out
     rerun = assert_recovered(tmp_path, reference)
-    assert planned(rerun) == {"figure_stretching": 1}  # the finished FEM dataset is kept
+    # the finished FEM dataset is kept; the figure is redone unless its write had ended before the
+    # group was held (possible only if this process was descheduled between the poll and the hold)
+    assert planned(rerun) == {"figure_stretching": 1} or all(present) and planned(rerun) in ({}, {"figure_stretching": 1})
 
 
 @pytest.mark.workflow
