@@ -161,7 +161,7 @@ def test_the_stability_tangent_follows_the_law():
     stretched state (alpha = 2) of the Gent drop (J_m = 20) its linearisation equals the Newton form's
     (uncondensed here) to round-off (1e-10 relative: the two forms differ only in compilation), and
     differs from the neo-Hookean one at the same state (so the law is in it)."""
-    from rtgel.fem.neohooke import _csr
+    from rtgel.fem.newton import csr_matrix
 
     drop = pendant_drop(1.0, n_points=101)
     gent, nh = (NeoHookeanCell(drop_cell(drop, spec=COARSE), element="p2bubble_p1disc", condense=False, material=LAWS[name])
@@ -171,9 +171,9 @@ def test_the_stability_tangent_follows_the_law():
     stability = {}
     for problem in (gent, nh):
         problem._constrained_tangent(1e4)  # builds and assembles the stability form at the state
-        stability[problem.material.law] = _csr(problem._stability_form.mat)
+        stability[problem.material.law] = csr_matrix(problem._stability_form.mat)
     gent.form.AssembleLinearization(gent.gf.vec)
-    newton = _csr(gent.form.mat)
+    newton = csr_matrix(gent.form.mat)
     scale = abs(newton).max()
     assert abs(stability["gent"] - newton).max() < 1e-10 * scale
     assert abs(stability["gent"] - stability["neo_hookean"]).max() > 1e-3 * scale

@@ -153,14 +153,16 @@ def test_a_curve_stops_at_its_first_invalid_point():
 
 def test_the_problem_reports_the_stress_free_state_exactly():
     """Reference: the reference state. At alpha = 0 Newton reaches u = 0 with p = G, so det F = 1
-    everywhere and the mean stress tr(b)/3 - p vanishes."""
+    everywhere and the mean stress tr(b)/3 - p vanishes. To round-off: Newton gets there from
+    (u, p) = 0 in one solve, whose error on u is about cond(K) eps |p| (an LU without iterative
+    refinement: 2e-12 in det F on this mesh with SuperLU), so det F is held to 1e-10."""
     from rtgel.fem.cell import drop_cell
 
     problem = NeoHookeanCell(drop_cell(pendant_drop(1.0, n_points=101), spec=COARSE), element="p2bubble_p1disc")
     problem.set_alpha(0.0)
     assert problem.newton()[0]
     v = problem.validity()
-    assert v["J_min"] == pytest.approx(1.0, abs=1e-12) and v["J_max"] == pytest.approx(1.0, abs=1e-12)
+    assert v["J_min"] == pytest.approx(1.0, abs=1e-10) and v["J_max"] == pytest.approx(1.0, abs=1e-10)
     assert abs(v["sigma_m_max"]) < 1e-9
 
 

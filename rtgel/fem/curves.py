@@ -23,7 +23,7 @@ from .continuation import (  # noqa: F401  (the datasets' status codes, importab
 from .material import Material
 from .neohooke import AxisPenalty, NeoHookeanCell
 from .validity import STOP_REASONS
-from .newton import NewtonSettings
+from .newton import DIRECT_SOLVERS, NewtonSettings
 
 #: How lambda is defined, written into the datasets.
 STRETCH_DEFINITION = (
@@ -146,7 +146,8 @@ def curve_dataset(curve, cell, problem, save_alphas, surface, vertices, spec, se
         "stress_unit": "shear modulus G",
         "film_height_lc": cell.film_height,
         "cell_radius_lc": cell.radius,
-        "formulation": "axisymmetric incompressible %s, %s, Newton + UMFPACK" % (problem.material.name, problem.formulation_description),
+        "formulation": "axisymmetric incompressible %s, %s, Newton + %s" % (
+            problem.material.name, problem.formulation_description, DIRECT_SOLVERS[problem.newton_settings.direct_solver]),
         **problem.material.attrs(),
         "continuation_steps": curve.steps,
         "continuation_failed_steps": curve.failed_steps,

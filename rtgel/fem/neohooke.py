@@ -48,7 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .material import Material, invariants
-from .newton import NewtonSettings, SaddlePointNewton
+from .newton import NewtonSettings, SaddlePointNewton, csr_matrix
 
 
 #: The mixed elements (config.yaml fem.element; docs/physics.md#incompressibility).
@@ -372,9 +372,9 @@ class NeoHookeanCell(SaddlePointNewton):
             nu = self.fes.components[0].ndof
             self._u_dofs = np.flatnonzero(self._free_mask[:nu])
             self._p_dofs = nu + np.flatnonzero(self._free_mask[nu:])
-            self._p_mass = _csr(mass.mat).diagonal()[self._p_dofs]
+            self._p_mass = csr_matrix(mass.mat).diagonal()[self._p_dofs]
         self._stability_form.AssembleLinearization(self.gf.vec)
-        K = _csr(self._stability_form.mat)
+        K = csr_matrix(self._stability_form.mat)
         A = K[self._u_dofs][:, self._u_dofs]
         B = K[self._p_dofs][:, self._u_dofs]
         S = A + penalty * (B.T @ sp.diags(1.0 / self._p_mass) @ B)
@@ -412,7 +412,7 @@ class NeoHookeanCell(SaddlePointNewton):
             mass = ng.BilinearForm(self.fes)
             mass += u * v * ng.x * ng.dx
             mass.Assemble()
-            self._u_mass = _csr(mass.mat)[self._u_dofs][:, self._u_dofs].tocsc()
+            self._u_mass = csr_matrix(mass.mat)[self._u_dofs][:, self._u_dofs].tocsc()
         # a fixed start vector: ARPACK's default is random, which would make the result (at round-off)
         # and the mode's sign depend on how many eigenproblems the process solved before
         values, vectors = spl.eigsh(S, M=self._u_mass, k=1, sigma=0.0, which="LM", v0=np.ones(S.shape[0]))
@@ -468,10 +468,3 @@ class NeoHookeanCell(SaddlePointNewton):
         tris = np.array([[v.nr for v in el.vertices] for el in mesh.Elements(ng.VOL)], dtype=np.int64)
         return pts[:, 0], pts[:, 1], tris
 
-
-def _csr(mat):
-    """An NGSolve sparse matrix as a scipy CSR matrix."""
-    import scipy.sparse as sp
-
-    val, col, ind = mat.CSR()
-    return sp.csr_matrix((np.asarray(val), np.asarray(col), np.asarray(ind)), shape=(mat.height, mat.width))

@@ -5,10 +5,11 @@ on it): the problem supplies a nonlinear form, its state (a GridFunction of disp
 pressure), the load parameter and the load vector, plus the displacement functional that the
 bordered (displacement-controlled) solve prescribes.
 
-* Newton with a direct solver (UMFPACK, which pivots through the zero pressure block); a
-  factorisation is reused (chord steps) while the residual contracts fast enough. With static
-  condensation the factorisation is of the Schur complement on the coupling dofs and every solve
-  recovers the element-local dofs (NGSolve's harmonic extension and inner solve).
+* Newton with a direct solver that pivots through the zero pressure block (`DirectSolver`:
+  SuperLU or UMFPACK); a factorisation is reused (chord steps) while the residual contracts fast
+  enough. With static condensation the factorisation is of the Schur complement on the coupling
+  dofs and every solve recovers the element-local dofs (NGSolve's harmonic extension and inner
+  solve).
 * The bordered solve: a displacement is prescribed and the load is the extra unknown, solved with two
   back-substitutions of one factorisation (this is how the continuation passes load maxima).
 * The tangent inertia: the number of negative eigenvalues beyond the pressure dofs, which flags a
@@ -40,6 +41,63 @@ class NewtonSettings:
     reuse_first: bool = True
     #: a step is abandoned if the residual grows by this factor (divergence, element inversion)
     divergence_factor: float = 1e4
+    #: the sparse direct solver of the Jacobian (DirectSolver): "superlu" or "umfpack"
+    direct_solver: str = "superlu"
+
+    def __post_init__(self):
+        if self.direct_solver not in DIRECT_SOLVERS:
+            raise ValueError(f"direct_solver must be one of {', '.join(DIRECT_SOLVERS)}, not {self.direct_solver!r}")
+
+
+#: the direct solvers DirectSolver knows, by the name a dataset's `formulation` gives them
+DIRECT_SOLVERS = {"superlu": "SuperLU", "umfpack": "UMFPACK"}
+
+
+def csr_matrix(mat):
+    """An NGSolve sparse matrix as a scipy CSR matrix (a copy of its values)."""
+    import scipy.sparse as sp
+
+    val, col, ind = mat.CSR()
+    return sp.csr_matrix((np.asarray(val), np.asarray(col), np.asarray(ind)), shape=(mat.height, mat.width))
+
+
+class DirectSolver:
+    """A factorisation of an NGSolve sparse matrix on its free dofs: `solve(rhs, out)` sets
+    out = K^-1 rhs on them and 0 elsewhere; `update()` refactorises after the matrix changed.
+
+    "superlu": scipy's SuperLU of the free block (COLAMD ordering, partial pivoting, which passes
+    the zero pressure block). "umfpack": NGSolve's UMFPACK. Both factorise the same matrix to
+    round-off; on the condensed order-3 cell (6.8k coupling dofs) SuperLU factorises in 0.7 and
+    back-substitutes in 0.17 of UMFPACK's time (docs/physics.md#newton), and the chord iterations
+    are mostly back-substitutions.
+    """
+
+    def __init__(self, mat, freedofs, kind: str = "superlu"):
+        self.mat = mat
+        self.kind = kind
+        if kind == "umfpack":
+            self._inv = mat.Inverse(freedofs, inverse="umfpack")
+        else:
+            self._free = np.flatnonzero(np.array([freedofs[i] for i in range(len(freedofs))], dtype=bool))
+            self.update()
+
+    def update(self) -> None:
+        if self.kind == "umfpack":
+            self._inv.Update()
+            return
+        from scipy.sparse.linalg import splu
+
+        free = self._free
+        self._lu = splu(csr_matrix(self.mat)[free][:, free].tocsc(), permc_spec="COLAMD")
+
+    def solve(self, rhs, out) -> None:
+        if self.kind == "umfpack":
+            out.data = self._inv * rhs
+            return
+        x = self._lu.solve(rhs.FV().NumPy()[self._free])
+        y = out.FV().NumPy()
+        y[:] = 0.0
+        y[self._free] = x
 
 
 class SaddlePointNewton:
@@ -90,13 +148,13 @@ class SaddlePointNewton:
         return float(np.max(np.abs(v))) if v.size else 0.0
 
     def factorise(self) -> None:
-        """Assemble the Jacobian at the current state and factorise it (UMFPACK)."""
+        """Assemble the Jacobian at the current state and factorise it (DirectSolver)."""
         self.form.AssembleLinearization(self.gf.vec)
         self.assemblies += 1
         if self._inv is None:
-            self._inv = self.form.mat.Inverse(self.freedofs, inverse="umfpack")
+            self._inv = DirectSolver(self.form.mat, self.freedofs, self.newton_settings.direct_solver)
         else:
-            self._inv.Update()
+            self._inv.update()
         self.factorisations += 1
 
     def solve(self, rhs, out) -> None:
@@ -106,12 +164,12 @@ class SaddlePointNewton:
         coupling part into the elements and add the local solve (as ngsolve.solvers.Newton does).
         """
         if not self.condense:
-            out.data = self._inv * rhs
+            self._inv.solve(rhs, out)
             return
         f = self._rhs
         f.data = rhs
         f.data += self.form.harmonic_extension_trans * f
-        out.data = self._inv * f
+        self._inv.solve(f, out)
         out.data += self.form.harmonic_extension * out
         out.data += self.form.inner_solve * f
 
@@ -212,7 +270,6 @@ class SaddlePointNewton:
         Refused (ValueError) for a condensed form: its matrix is then the Schur complement on the
         coupling dofs, whose inertia is not the tangent's.
         """
-        import scipy.sparse as sp
         from scipy.linalg import ldl
 
         if self.condense:
@@ -223,10 +280,8 @@ class SaddlePointNewton:
 
         self.form.AssembleLinearization(self.gf.vec)
         self._stale = True  # the matrix changed under the factorisation: refresh it next time
-        val, col, ind = self.form.mat.CSR()
         fes = self.gf.space
-        n = fes.ndof
-        K = sp.csr_matrix((np.asarray(val), np.asarray(col), np.asarray(ind)), shape=(n, n))
+        K = csr_matrix(self.form.mat)
         free = self._free_mask
         Kf = K[free][:, free].toarray()
         _, d, _ = ldl(0.5 * (Kf + Kf.T), lower=True)

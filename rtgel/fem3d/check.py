@@ -23,8 +23,9 @@ from rtgel.datasets import MISSING_REASON
 from rtgel.fem.continuation import STATUS_FLAG_MEANINGS, continuation
 from rtgel.fem.curves import STRETCH_DEFINITION, solve_drop
 from rtgel.fem.material import Material
+from rtgel.fem.newton import DIRECT_SOLVERS
 
-from .model import WedgeCell
+from .model import WEDGE_NEWTON, WedgeCell
 from .wedge import OUTER_KINDS, build_wedge
 
 log = logging.getLogger(__name__)
@@ -147,7 +148,8 @@ def check_dataset(drops, alphas, spec=None, newton=None, settings=None, film_hei
         "title": "3D check of the axisymmetric cell: lambda(alpha) of the hexagonal unit cell of the drop lattice against the circular one",
         "source": f"NGSolve 3D incompressible {material.name} Taylor-Hood P2/P1 on the 30-degree wedge of the hexagonal cell, "
                   "and the axisymmetric model (rtgel.fem) with Taylor-Hood on its default mesh",
-        "formulation": f"3D incompressible {material.name}, Taylor-Hood P2/P1, wall normals held by a penalty, Newton + UMFPACK",
+        "formulation": f"3D incompressible {material.name}, Taylor-Hood P2/P1, wall normals held by a penalty, "
+                       f"Newton + {DIRECT_SOLVERS[(newton or WEDGE_NEWTON).direct_solver]}",
         "formulation_axi": runs[0]["formulation_axi"],
         **material.attrs(),
         "stretch_definition": STRETCH_DEFINITION,

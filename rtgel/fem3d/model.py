@@ -25,6 +25,10 @@ from rtgel.fem.newton import NewtonSettings, SaddlePointNewton
 
 #: Normal-constraint penalty (G / l_c): the walls' normal slip is traction / PENALTY.
 PENALTY = 1e7
+#: Newton's settings where none are given: UMFPACK, whose ordering suits the 3D Jacobian. On the
+#: hexagon wedge of h0 = l_c (34.7k dofs) one assembly and factorisation take 7.8 s against SuperLU's
+#: 14.9 s (benchmarks/bench_fem3d.py); in 2D SuperLU is the quicker (rtgel.fem.newton.DirectSolver).
+WEDGE_NEWTON = NewtonSettings(direct_solver="umfpack")
 
 
 def _normals(wedge):
@@ -72,7 +76,7 @@ class WedgeCell(SaddlePointNewton):
         force = ng.LinearForm(self.fes)
         force += v[2] * ng.dx
         force.Assemble()
-        super().__init__(form, gf, load, force, newton, condense=False)
+        super().__init__(form, gf, load, force, newton or WEDGE_NEWTON, condense=False)
         self.reference_volume = ng.Integrate(ng.CF(1.0) * ng.dx, mesh)
         Fg = ng.Id(3) + ng.Grad(self.u)
         self._J = ng.Det(Fg)

@@ -277,6 +277,7 @@ properties:
           max_iterations: {type: integer, minimum: 1}
           max_chord_iterations: {type: integer, minimum: 0}
           reuse_contraction: {type: number, minimum: 0, maximum: 1}
+          direct_solver: {enum: [superlu, umfpack]}
       adapt:
         type: object
         description: refinement inside the continuation (rtgel.fem.adapt.AdaptSettings; empty - its defaults)
