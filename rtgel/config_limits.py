@@ -40,6 +40,14 @@ WEDGE_SPEC_DEFAULTS = {"h_drop_rel": 0.1, "h_min": 0.025, "h_max": 0.15, "h_core
 MAX_FEM_ELEMENTS = 30_000
 #: Memory per element of an axisymmetric FEM job on fine meshes (the slope above).
 FEM_BYTES_PER_ELEMENT = 90e3
+#: One refinement inside the continuation (rtgel.fem.adapt.refine_mesh) splits a triangle into at most
+#: four, so a curve that refines only while its mesh has fewer than fem.adapt.max_dofs dofs ends with
+#: fewer than this many times them (tests/test_config_limits.py refines the cell to check it).
+REFINEMENT_GROWTH = 4
+#: Most dofs of the final mesh of one axisymmetric FEM job (fem_job_bytes: about 6.7 GB).
+MAX_FEM_DOFS = 600_000
+#: The defaults of rtgel.fem.adapt.AdaptSettings the estimate uses (the tests check they agree).
+ADAPT_DEFAULTS = {"enabled": True, "max_refinements": 12, "max_dofs": 12000}
 #: Most tetrahedra of one 3D wedge (6069 at the defaults; at about 16000, 93.7k dofs, one factorisation
 #: takes 87 s and a curve 750 s of CPU, docs/physics.md#the-hexagonal-cell-in-3d; the limit allows 2.5 times that).
 MAX_FEM3D_ELEMENTS = 40_000
@@ -93,6 +101,16 @@ def cell_elements(mesh, h0, film_height, radius) -> float:
     return TRIANGLES_PER_AREA * n
 
 
+def fem_job_bytes(dofs) -> float:
+    """Peak memory (bytes) of an axisymmetric FEM job whose largest mesh has `dofs` degrees of freedom.
+
+    Measured with SuperLU (rtgel.fem.newton), h0 = l_c refined uniformly: 230 MB at 4.4k dofs, 686 MB
+    at 88.8k and 2091 MB at 247k (P2 + bubbles), 906 MB at 122k (P3 + bubbles); this fits them within 3%:
+    the process's 230 MB plus 1.86 GB (dofs / 247k)^1.4, the factorisation's fill growing faster than
+    the dofs."""
+    return 230e6 + 1.86e9 * (dofs / 247e3) ** 1.4
+
+
 def wedge_elements(mesh, h0, film_height, apothem) -> float:
     """Estimated tetrahedra of the 3D wedge of a drop h0 (rtgel.fem3d.wedge's sizes; `mesh` the
     overrides of WedgeSpec, its defaults otherwise): the drop, its core and the film, each volume
@@ -119,6 +137,12 @@ def _check_fem(cfg):
         _refuse("fem.mesh", f"a mesh (for the drop h0 = {h0:g} l_c) with a number of triangles", n, MAX_FEM_ELEMENTS,
                 f"triangles of one FEM job, about {FEM_BYTES_PER_ELEMENT / 1e3:.0f} kB of memory each: "
                 f"{n * FEM_BYTES_PER_ELEMENT / 2**30:.3g} GiB")
+    adapt = {**ADAPT_DEFAULTS, **(fem.get("adapt") or {})}
+    reach = REFINEMENT_GROWTH * adapt["max_dofs"]
+    if adapt["enabled"] and adapt["max_refinements"] > 0 and reach > MAX_FEM_DOFS:
+        _refuse("fem.adapt.max_dofs", "refined meshes with a number of dofs", reach, MAX_FEM_DOFS,
+                f"a refinement begun below max_dofs at most quadruples the mesh; about "
+                f"{fem_job_bytes(reach) / 2**30:.3g} GiB of memory for one FEM job")
 
 
 def _check_fem3d(cfg):

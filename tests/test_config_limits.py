@@ -65,6 +65,9 @@ def _set(cfg, path, value):
     (lambda c: c["plotting"]["hairs"].update(n_curve_points=10**9), ["plotting.hairs.n_curve_points"]),
     (lambda c: c["plotting"]["evolution"].update(n_curves=10**8), ["plotting.evolution.n_curves"]),
     (lambda c: c["shapes"].update(h0_over_lc=[0.01 + 0.002 * i for i in range(500)]), ["shapes.h0_over_lc", "FEM job"]),
+    # the refinement inside the continuation grows the mesh up to about four times fem.adapt.max_dofs
+    (lambda c: c["fem"]["adapt"].update(max_dofs=10**7), ["fem.adapt.max_dofs", "dofs", "600000", "GiB"]),
+    (lambda c: c["fem"]["adapt"].update(max_dofs=150_001), ["fem.adapt.max_dofs", "dofs"]),
 ])
 def test_a_job_too_large_for_the_machine_is_refused_by_key_with_its_estimate(edit, words):
     """Before: 1e-4 meshes ran out of memory (std::bad_alloc at 4 GB), alpha_max 1e9 gave a MemoryError
@@ -73,6 +76,40 @@ def test_a_job_too_large_for_the_machine_is_refused_by_key_with_its_estimate(edi
     edit(cfg)
     msg = refusal(cfg)
     assert all(w in msg for w in words) and "about" in msg, msg
+
+
+def test_a_large_refinement_budget_passes_where_refinement_cannot_spend_it():
+    """fem.adapt.max_dofs bounds what refinement can reach: with the refinement off, or no refinement
+    allowed, the mesh stays as built and a large budget is no risk; the largest budget allowed passes."""
+    for adapt in ({"enabled": False, "max_dofs": 10**7}, {"max_refinements": 0, "max_dofs": 10**7},
+                  {"max_dofs": config_limits.MAX_FEM_DOFS // config_limits.REFINEMENT_GROWTH}):
+        cfg = tiny_config()
+        cfg["fem"]["adapt"].update(adapt)
+        start_up(cfg)
+
+
+def test_one_refinement_at_most_quadruples_the_cell():
+    """The bound the refinement budget's check relies on (config_limits.REFINEMENT_GROWTH): one
+    refinement (rtgel.fem.adapt.refine_mesh, NGSolve's bisection with its conforming closure) splits
+    each triangle into at most four, whatever is marked: every element, half, a tenth, a few, three
+    passes each; and the P2 dofs grow by less than the elements do."""
+    import ngsolve as ng
+    import numpy as np
+
+    from rtgel.fem.adapt import refine_mesh
+    from rtgel.fem.cell import CELL_RADIUS, FILM_HEIGHT, MeshSpec, build_cell
+    from rtgel.pendant import pendant_drop
+
+    drop, rng, growth = pendant_drop(1.0, 101), np.random.default_rng(7), []
+    for fraction in (1.0, 0.5, 0.1, 0.02):
+        mesh = build_cell(drop.r, drop.z, FILM_HEIGHT, CELL_RADIUS, MeshSpec(maxh_rel=0.3, maxh_max=0.4)).mesh
+        for _ in range(3):
+            elements, dofs = mesh.ne, ng.VectorH1(mesh, order=2).ndof
+            refine_mesh(mesh, rng.random(elements) < fraction, 2)
+            growth.append((mesh.ne / elements, ng.VectorH1(mesh, order=2).ndof / dofs))
+    assert max(g for g, _ in growth) <= config_limits.REFINEMENT_GROWTH
+    assert max(g for g, _ in growth) == config_limits.REFINEMENT_GROWTH  # all marked: the bound is reached
+    assert all(d < config_limits.REFINEMENT_GROWTH for _, d in growth)
 
 
 def test_the_checks_of_the_sizes_allow_the_shipped_and_a_fine_mesh():
@@ -120,15 +157,17 @@ def test_the_3d_estimate_is_within_a_factor_two_of_netgens_wedge():
 
 def test_the_estimates_constants_are_the_librarys():
     """The numbers rtgel.config_limits keeps (so that start-up imports neither netgen nor scipy) agree with
-    the library: the WedgeSpec defaults, the cell radius pi sqrt(2), the stability limit of Eq. 5 (to the
+    the library: the WedgeSpec and AdaptSettings defaults, the cell radius pi sqrt(2), the stability limit of Eq. 5 (to the
     schema's four decimals) and the widest foot, the first zero of J1 (the flat-drop limit of Eq. 5)."""
     from scipy.special import jn_zeros
 
     from rtgel import pendant
+    from rtgel.fem.adapt import AdaptSettings
     from rtgel.fem.cell import CELL_RADIUS
     from rtgel.fem3d.wedge import WedgeSpec
 
     assert {k: getattr(WedgeSpec(), k) for k in config_limits.WEDGE_SPEC_DEFAULTS} == config_limits.WEDGE_SPEC_DEFAULTS
+    assert {k: getattr(AdaptSettings(), k) for k in config_limits.ADAPT_DEFAULTS} == config_limits.ADAPT_DEFAULTS
     assert config_limits.DEFAULT_CELL_RADIUS == pytest.approx(CELL_RADIUS, rel=1e-12)
     assert config_limits.STABILITY_LIMIT_H0 == pytest.approx(pendant.stability_limit().h0, abs=1e-4)
     assert config_limits.MAX_FOOT_RADIUS == pytest.approx(jn_zeros(1, 1)[0], abs=1e-4)
