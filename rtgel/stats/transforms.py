@@ -54,10 +54,16 @@ class SurfaceTransform:
     """The FEM stretch surface lambda(h0/l_c, alpha) in place of Eq. 3 (beyond the paper).
 
     Along each computed drop shape h0_j, lambda_j(alpha) is a monotone (PCHIP) interpolant of the
-    converged points, starting at lambda(0) = 1; across shapes it is linear in h0/l_c and clamped
-    outside the computed range (drops smaller than the smallest computed one stretch like it; they
-    carry little probability and see small alpha). y = x lambda(x, alpha~ x) is tabulated on a fine x
-    grid for each alpha~, inverted by a monotone interpolant, and differentiated from it (dx/dy).
+    converged points, starting at lambda(0) = 1; across shapes it is a cubic Hermite interpolant in
+    h0/l_c (slopes of the parabola through each shape and its neighbours, one-sided at the ends), so
+    that lambda, y = x lambda(x, alpha~ x) and dy/dx are continuous across the shapes: a blend linear in
+    h0 makes dx/dy, and with it the hair density, jump at every computed shape (by up to 6 %), and the
+    likelihood of the observed heights, a quadrature over those jumps, rough in sigma_m and alpha~
+    (docs/physics.md#transform). Clamped outside the computed range (drops smaller than the smallest
+    computed one stretch like it; they carry little probability and see small alpha). y is tabulated on
+    a fine x grid for each alpha~, inverted by a monotone interpolant, and differentiated from it (dx/dy).
+    A drop between shapes h0_j and h0_j+1 uses the curves j-1 to j+2 (those that exist): it is defined
+    where all of them are.
     Beyond a shape's last converged alpha the transform is undefined (``extrapolate=None``), or
     continued with the Eq. 3 shape scaled to match there (``extrapolate="eq3"``, with beta_j from the
     initial slope).
@@ -90,6 +96,7 @@ class SurfaceTransform:
             # beta of Eq. 3 matching this curve's last point, used by the eq3 continuation
             self._beta_tail.append(float(model.alpha_for_stretch(l[-1], 1.0) / a[-1]) if a[-1] > 0 else model.PAPER_BETA)
         self.alpha_max = np.array(self.alpha_max)
+        self._slopes = _hermite_slopes(h0)
         self._n_grid = n_grid
         self._x_min = x_min
         self._cache = {}
@@ -111,11 +118,28 @@ class SurfaceTransform:
             per_curve[j] = v
         if self.h0.size == 1:
             return per_curve[0]
+        W = self._weights(x)
+        used = W != 0
+        value = np.sum(W * np.where(np.isnan(per_curve.T), 0.0, per_curve.T), axis=1)
+        return np.where(np.any(used & np.isnan(per_curve.T), axis=1), np.nan, value)
+
+    def _interval(self, x):
+        """(index j of the shapes h0_j <= x < h0_j+1 bracketing each drop, x clamped to the computed range)."""
         xc = np.clip(x, self.h0[0], self.h0[-1])
-        idx = np.clip(np.searchsorted(self.h0, xc) - 1, 0, self.h0.size - 2)
-        w = (xc - self.h0[idx]) / (self.h0[idx + 1] - self.h0[idx])
-        cols = np.arange(x.size)
-        return (1 - w) * per_curve[idx, cols] + w * per_curve[idx + 1, cols]
+        return np.clip(np.searchsorted(self.h0, xc) - 1, 0, self.h0.size - 2), xc
+
+    def _weights(self, x):
+        """The interpolant across shapes as weights on the curves: lambda(x, .) = sum_k W[i, k] lambda_k(.),
+        cubic Hermite on [h0_j, h0_j+1] with the node slopes linear in the curves (``_hermite_slopes``)."""
+        idx, xc = self._interval(x)
+        d = self.h0[idx + 1] - self.h0[idx]
+        t = (xc - self.h0[idx]) / d
+        h00, h10, h01, h11 = (2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2, t**3 - t**2)
+        rows = np.arange(x.size)
+        W = (h10 * d)[:, None] * self._slopes[idx] + (h11 * d)[:, None] * self._slopes[idx + 1]
+        W[rows, idx] += h00
+        W[rows, idx + 1] += h01
+        return W
 
     def forward(self, x, alpha_tilde):
         x = np.asarray(x, dtype=float)
@@ -172,13 +196,44 @@ class SurfaceTransform:
         top = cut if cut is not None else 4.0
         # drop x uses the curves on either side of it; the binding one is the largest x
         xs = np.linspace(1e-3, top, 400)
-        xc = np.clip(xs, self.h0[0], self.h0[-1])
-        idx = np.clip(np.searchsorted(self.h0, xc) - 1, 0, max(self.h0.size - 2, 0))
-        amax = np.minimum(self.alpha_max[idx], self.alpha_max[np.minimum(idx + 1, self.h0.size - 1)])
+        if self.h0.size == 1:
+            return float(np.min(self.alpha_max[0] / xs))
+        # the curves with a weight in the drop's interpolant (``_weights``; only the bracketing two where
+        # the drop sits on a shape or is clamped to an end)
+        used = self._weights(xs) != 0
+        amax = np.min(np.where(used, self.alpha_max[None, :], np.inf), axis=1)
         return float(np.min(amax / xs))
 
     def describe(self):
         return {"transform": self.name, "extrapolate": str(self.extrapolate), "fem_h0_over_lc": self.h0.tolist(), "fem_alpha_max": self.alpha_max.tolist()}
+
+
+def _hermite_slopes(h0):
+    """(K, K) matrix S: the slopes d lambda / d h0 at the K shapes h0 are S @ lambda (lambda at the shapes).
+
+    Interior shapes: the slope of the parabola through the shape and its two neighbours (exact for a
+    quadratic); the ends: that parabola's slope at the end (one-sided, three points); two shapes: the
+    secant (the interpolant is then linear). Linear in the curves, so lambda stays as smooth in alpha as
+    the curves are."""
+    K = h0.size
+    S = np.zeros((K, K))
+    if K < 2:
+        return S
+    d = np.diff(h0)
+    if K == 2:
+        S[0] = S[1] = np.array([-1.0, 1.0]) / d[0]
+        return S
+
+    def secant(k):  # coefficients of (lambda_k+1 - lambda_k) / d_k
+        row = np.zeros(K)
+        row[k], row[k + 1] = -1.0 / d[k], 1.0 / d[k]
+        return row
+
+    for k in range(1, K - 1):
+        S[k] = (d[k] * secant(k - 1) + d[k - 1] * secant(k)) / (d[k - 1] + d[k])
+    S[0] = ((2 * d[0] + d[1]) * secant(0) - d[0] * secant(1)) / (d[0] + d[1])
+    S[-1] = ((2 * d[-1] + d[-2]) * secant(K - 2) - d[-1] * secant(K - 3)) / (d[-1] + d[-2])
+    return S
 
 
 def fem_stretch_table(ds):
