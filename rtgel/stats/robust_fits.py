@@ -71,6 +71,8 @@ class RobustFit:
     n_drops: int = 0
     model: str = "robust"
     error_floor: float = DEFAULT_ERROR_FLOOR
+    #: the set {2 (l_hat - ell_p) <= chi2_1(level)} is more than one interval: [ci_low, ci_high] is its hull
+    ci_disconnected: bool = False
 
     @classmethod
     def failed(cls, *, n, level, transform, cut, mu, sigma, measurement_error, contamination, error_floor, method, n_drops):
@@ -204,37 +206,61 @@ def _initial_alpha(y, transform, mu, sigma, cut, bounds):
     return float(optimize.brentq(g, lo, hi, xtol=1e-6))
 
 
-def _profile_interval(P, a_hat, l_hat, curv, level, bounds):
-    """Wilks interval {a : 2 (l_hat - ell_p(a)) <= chi2_1(level)}: ((low, at bound), (high, at bound)).
+#: The profile is followed outward until 2 (l_hat - ell_p) exceeds the threshold by this much, so that a
+#: profile that dips below the threshold again further out (more than one interval) is seen.
+_BEYOND = 4.0
+#: Largest number of outward steps per end before the search bound is taken as the end.
+_MAX_STEPS = 60
 
-    Each end solves r(a) = sqrt(chi2_1(level)) for the signed root r = sqrt(2 (l_hat - ell_p(a))), which is
-    nearly linear in a, by secant steps from the quadratic guess (two or three profile points per end).
+
+def _profile_interval(P, a_hat, l_hat, curv, level, bounds):
+    """Wilks interval {a : 2 (l_hat - ell_p(a)) <= chi2_1(level)}: ((low, at bound), (high, at bound), disconnected).
+
+    Each end is found by bracketing, then refined inside its bracket: the profile is stepped outward from
+    the estimate (first step the quadratic guess, then growing steps) until the signed root
+    r = sqrt(2 (l_hat - ell_p)) exceeds sqrt(chi2_1(level)), and the crossing is solved by Brent's method
+    in the last step (an end that moves smoothly with the likelihood: no iteration cap that returns
+    whichever point it stopped at). The stepping goes on until 2 (l_hat - ell_p) exceeds the threshold
+    by _BEYOND: if the profile falls below the threshold again, the set is more than one interval and
+    the end returned is its outermost crossing (the interval is the set's hull; `disconnected` says so).
+    An end not crossed before the bound is the bound (at bound True).
     """
-    target = math.sqrt(float(sps.chi2.ppf(level, 1)))
-    root = lambda a: math.sqrt(max(2.0 * (l_hat - P.point(a)[0]), 0.0))  # noqa: E731
+    q = float(sps.chi2.ppf(level, 1))
+    target = math.sqrt(q)
+    far = math.sqrt(q + _BEYOND)
+
+    def root(a):
+        return math.sqrt(max(2.0 * (l_hat - P.point(a)[0]), 0.0))
+
     se = 1.0 / math.sqrt(curv) if curv > 0 else 0.1 * a_hat
-    ends = []
+    ends, disconnected = [], False
     for sign, bound in ((-1, bounds[0]), (1, bounds[1])):
-        pts = [(a_hat, 0.0)]
-        a = a_hat + sign * target * se
-        for _ in range(30):
-            a = min(max(a, bounds[0]), bounds[1])
+        inside, crossing = a_hat, None  # the outermost point known inside; (inside, outside) bracketing a crossing
+        dist = target * se  # the quadratic guess first
+        for _ in range(_MAX_STEPS):
+            a = min(max(a_hat + sign * dist, bounds[0]), bounds[1])
             r = root(a)
-            pts.append((a, r))
-            if abs(r - target) < 1e-5 * target or (a == bound and r < target):
+            if r < target:
+                disconnected |= crossing is not None  # below the threshold again beyond a crossing
+                inside, crossing = a, None
+            elif crossing is None:
+                crossing = (inside, a)
+            if a == bound or (crossing is not None and r >= far):
                 break
-            (a0, r0), (a1, r1) = pts[-2], pts[-1]
-            a = a1 + (target - r1) * (a1 - a0) / (r1 - r0) if r1 != r0 else a1 + sign * se
-            if (a - a_hat) * sign <= 0:  # a secant pointing back: step out instead
-                a = a1 + sign * se
-        a, r = pts[-1]  # the last point profiled, inside the bounds (a secant step past them is never taken)
-        ends.append((float(a), bool(a == bound and r < target)))
-    return ends
+            # r grows about linearly with the distance: aim at `far`, by a factor 1.25 to 4
+            dist *= min(max(1.25, far / max(r, 1e-3)), 4.0)
+        if crossing is None:  # not crossed before the bound: the end is the bound
+            ends.append((float(bound), True))
+            continue
+        lo, hi = sorted(crossing)
+        end = optimize.brentq(lambda a: root(a) - target, lo, hi, xtol=1e-12 * max(abs(a_hat), 1.0), rtol=4 * np.finfo(float).eps, maxiter=200)
+        ends.append((float(end), False))
+    return ends[0], ends[1], disconnected
 
 
 def _fit(L, P, a0, level, bounds, method):
     a_hat, l_hat, nu, curv, H = P.maximise(a0, bounds)
-    (lo, lo_b), (hi, hi_b) = _profile_interval(P, a_hat, l_hat, curv, level, bounds)
+    (lo, lo_b), (hi, hi_b), disconnected = _profile_interval(P, a_hat, l_hat, curv, level, bounds)
     mu, sigma, sm, w = P.params(nu)
     mu_se, sigma_se = _joint_standard_errors(P, nu, H) if method == "joint" else (float("nan"), float("nan"))
     return RobustFit(
@@ -242,7 +268,7 @@ def _fit(L, P, a0, level, bounds, method):
         n=L.y.size, measurement_error=sm, contamination=w, mu=mu, sigma=sigma, cut=L.cut,
         measurement_error_fixed="ln_sm" not in P.free, contamination_fixed="w" not in P.free, method=method,
         transform=L.transform.describe(), ci_low_at_bound=lo_b, ci_high_at_bound=hi_b, mu_se=mu_se, sigma_se=sigma_se,
-        n_drops=0 if P.drops is None else P.drops.size, error_floor=P.error_floor,
+        n_drops=0 if P.drops is None else P.drops.size, error_floor=P.error_floor, ci_disconnected=disconnected,
     )
 
 
