@@ -83,9 +83,17 @@ def test_interpolation_matches_recorded_direct_fem_runs(fem):
     assert a.max() == 8.0  # exact by construction: parsed from the file's decimal text "8", no arithmetic
     err = np.abs(fem.stretch(h0, a) / lam - 1)
     assert np.max(err) < 3e-3
-    # the linear blend across drops of rtgel.stats.SurfaceTransform would not do: 0.54% at h0 = 0.875
-    linear = stats.SurfaceTransform(*stats.fem_stretch_table(read_dataset(FEM_FILE)))
-    assert np.max(np.abs(linear.stretch(h0, a) / lam - 1)) > 3e-3
+    # the cubic Hermite blend across drops of rtgel.stats.SurfaceTransform holds too (0.1%); a linear blend
+    # (its blend until it had to be C1, docs/physics.md#transform) would not do: 0.54% at h0 = 0.875
+    table = stats.fem_stretch_table(read_dataset(FEM_FILE))
+    hermite = stats.SurfaceTransform(*table)
+    assert np.max(np.abs(hermite.stretch(h0, a) / lam - 1)) < 3e-3
+    members = [stats.SurfaceTransform(np.array([h]), table[1], table[2][[j]]) for j, h in enumerate(table[0])]
+    j = np.clip(np.searchsorted(table[0], h0) - 1, 0, table[0].size - 2)
+    w = (h0 - table[0][j]) / (table[0][j + 1] - table[0][j])
+    per = np.array([m.stretch(np.zeros_like(a), a) for m in members])
+    linear = (1 - w) * per[j, np.arange(a.size)] + w * per[j + 1, np.arange(a.size)]
+    assert np.max(np.abs(linear / lam - 1)) > 3e-3
 
 
 COARSE = MeshSpec(maxh_rel=0.3, maxh_max=0.4, refine_foot=0.5, refine_tip=0.5)
