@@ -47,12 +47,22 @@ def reference(tmp_path_factory):
     return folder
 
 
+def as_from_a_terminal() -> None:
+    """SIGINT and SIGQUIT as a terminal's shell leaves them to a command (their default actions):
+    a test run started in the background of a non-interactive shell (`cmd &`) inherits them ignored,
+    and Snakemake and its jobs would then never see the SIGINT sent to them."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGQUIT, signal.SIG_DFL)
+
+
 def start(folder: Path, cfg: dict) -> subprocess.Popen:
-    """Snakemake on `cfg` in `folder`, in a session of its own (its jobs share its process group)."""
+    """Snakemake on `cfg` in `folder`, in a session of its own (its jobs share its process group),
+    with the signal dispositions of a command started from a terminal."""
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     cmd = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "-d", str(folder), "--configfile", str(folder / "config.yaml"), "--cores", "2", TARGET]
-    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+                            preexec_fn=as_from_a_terminal)
 
 
 def temporaries(folder: Path) -> list[Path]:
@@ -132,9 +142,7 @@ def test_sigint_while_figure_is_written_case(tmp_path, reference):
     assert all(present) or not any(present), dict(zip(FIGURE, present))
     assert temporaries(tmp_path) == []  # the job removed its own temporaries on the way out
     rerun = assert_recovered(tmp_path, reference)
-    # the finished FEM dataset is kept; the figure is redone unless its write had ended before the
-    # group was held (possible only if this process was descheduled between the poll and the hold)
-    assert planned(rerun) == {"figure_stretching": 1} or all(present) and planned(rerun) in ({}, {"figure_stretching": 1})
+    assert planned(rerun) == {"figure_stretching": 1}  # the finished FEM dataset is kept
 
 
 @pytest.mark.workflow
