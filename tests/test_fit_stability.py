@@ -95,3 +95,24 @@ def test_surface_is_smooth_across_the_computed_shapes():
             left = (s.forward(np.array([h]), a) - s.forward(np.array([h - step]), a)) / step
             right = (s.forward(np.array([h + step]), a) - s.forward(np.array([h]), a)) / step
             assert right[0] == pytest.approx(left[0], rel=1e-3), (h, a)
+
+
+def test_a_shorter_neighbour_does_not_end_the_surface_for_drops_it_does_not_bracket():
+    """Reference: the two curves bracketing a drop. The C1 blend also reads the outer neighbours; where
+    one of them has ended (the smallest drop's curve stops at its loss of stability in the shipped
+    family) the surface falls back to the linear blend of the bracketing two, so it ends where they do:
+    its reach is the bracketing curves' own, and there it equals their linear blend exactly (weights
+    1 - t and t on two numbers: exact to round-off). Below the short curve's end it is the C1 blend."""
+    h0, alpha, lam = _table()
+    short = lam.copy()
+    short[0, alpha > 3.0] = np.nan  # the first curve ends at alpha = 3
+    full, cut_short = stats.SurfaceTransform(h0, alpha, lam), stats.SurfaceTransform(h0, alpha, short)
+    x = 0.5 * (h0[1] + h0[2])  # bracketed by curves 1 and 2; curve 0 is in its C1 stencil
+    t = (x - h0[1]) / (h0[2] - h0[1])
+    for a in (4.0, 6.0, 8.0):
+        linear = (1 - t) * stats.SurfaceTransform(h0[1:2], alpha, lam[1:2]).stretch(0.0, a) \
+            + t * stats.SurfaceTransform(h0[2:3], alpha, lam[2:3]).stretch(0.0, a)
+        assert cut_short.stretch(x, a)[0] == pytest.approx(float(linear[0]), rel=1e-14)
+    assert cut_short.stretch(x, 2.0)[0] == pytest.approx(full.stretch(x, 2.0)[0], rel=1e-14)
+    # the reach: the short curve limits only the drops it brackets (those below h0[1])
+    assert cut_short.max_alpha_tilde(CUT) == pytest.approx(min(3.0 / h0[1], full.max_alpha_tilde(CUT)), rel=1e-2)

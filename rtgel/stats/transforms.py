@@ -62,8 +62,9 @@ class SurfaceTransform:
     (docs/physics.md#transform). Clamped outside the computed range (drops smaller than the smallest
     computed one stretch like it; they carry little probability and see small alpha). y is tabulated on
     a fine x grid for each alpha~, inverted by a monotone interpolant, and differentiated from it (dx/dy).
-    A drop between shapes h0_j and h0_j+1 uses the curves j-1 to j+2 (those that exist): it is defined
-    where all of them are.
+    A drop between shapes h0_j and h0_j+1 uses the curves j-1 to j+2 (those that exist) where all of them
+    are defined, and the linear blend of curves j and j+1 where an outer one has ended: the surface ends
+    where the bracketing curves do.
     Beyond a shape's last converged alpha the transform is undefined (``extrapolate=None``), or
     continued with the Eq. 3 shape scaled to match there (``extrapolate="eq3"``, with beta_j from the
     initial slope).
@@ -118,10 +119,17 @@ class SurfaceTransform:
             per_curve[j] = v
         if self.h0.size == 1:
             return per_curve[0]
-        W = self._weights(x)
-        used = W != 0
-        value = np.sum(W * np.where(np.isnan(per_curve.T), 0.0, per_curve.T), axis=1)
-        return np.where(np.any(used & np.isnan(per_curve.T), axis=1), np.nan, value)
+        # the C1 blend where every curve of its stencil is defined; where one of the outer two has
+        # ended (a shorter curve's own stop, e.g. a small drop's loss of stability) the linear blend of
+        # the two bracketing curves, so that a neighbour's end does not end the surface for drops it
+        # does not bracket
+        missing = np.isnan(per_curve.T)
+        values = np.where(missing, 0.0, per_curve.T)
+        W, L = self._weights(x), self._linear_weights(x)
+        hermite, linear = np.sum(W * values, axis=1), np.sum(L * values, axis=1)
+        complete = ~np.any((W != 0) & missing, axis=1)
+        bracketed = ~np.any((L != 0) & missing, axis=1)
+        return np.where(complete, hermite, np.where(bracketed, linear, np.nan))
 
     def _interval(self, x):
         """(index j of the shapes h0_j <= x < h0_j+1 bracketing each drop, x clamped to the computed range)."""
@@ -140,6 +148,17 @@ class SurfaceTransform:
         W[rows, idx] += h00
         W[rows, idx + 1] += h01
         return W
+
+    def _linear_weights(self, x):
+        """The blend linear in h0/l_c between the two shapes bracketing each drop, as weights on the curves
+        (where the C1 blend's stencil reaches a curve that has ended)."""
+        idx, xc = self._interval(x)
+        t = (xc - self.h0[idx]) / (self.h0[idx + 1] - self.h0[idx])
+        rows = np.arange(x.size)
+        L = np.zeros((x.size, self.h0.size))
+        L[rows, idx] = 1 - t
+        L[rows, idx + 1] += t
+        return L
 
     def forward(self, x, alpha_tilde):
         x = np.asarray(x, dtype=float)
@@ -198,9 +217,9 @@ class SurfaceTransform:
         xs = np.linspace(1e-3, top, 400)
         if self.h0.size == 1:
             return float(np.min(self.alpha_max[0] / xs))
-        # the curves with a weight in the drop's interpolant (``_weights``; only the bracketing two where
-        # the drop sits on a shape or is clamped to an end)
-        used = self._weights(xs) != 0
+        # the curves a drop needs: the two bracketing it (``stretch`` falls back to their linear blend
+        # where an outer curve of the C1 stencil has ended; only one where the drop sits on a shape)
+        used = self._linear_weights(xs) != 0
         amax = np.min(np.where(used, self.alpha_max[None, :], np.inf), axis=1)
         return float(np.min(amax / xs))
 
