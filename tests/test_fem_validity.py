@@ -16,7 +16,7 @@ from rtgel.fem import flat_layer
 from rtgel.fem.cell import FILM_HEIGHT, MeshSpec
 from rtgel.fem.continuation import ContinuationSettings, Curve, CurvePoint, continuation
 from rtgel.fem.curves import alpha_grid, solve_drop
-from rtgel.fem.neohooke import NeoHookeanCell
+from rtgel.fem.neohooke import SIGMA_M_ROUNDOFF, NeoHookeanCell
 from rtgel.fem.validity import STOP_REASONS, classify, first_crossing, valid_reach
 from rtgel.pendant import pendant_drop
 
@@ -155,7 +155,8 @@ def test_the_problem_reports_the_stress_free_state_exactly():
     """Reference: the reference state. At alpha = 0 Newton reaches u = 0 with p = G, so det F = 1
     everywhere and the mean stress tr(b)/3 - p vanishes. To round-off: Newton gets there from
     (u, p) = 0 in one solve, whose error on u is about cond(K) eps |p| (an LU without iterative
-    refinement: 2e-12 in det F on this mesh with SuperLU), so det F is held to 1e-10."""
+    refinement: 2e-12 in det F on this mesh with SuperLU), so det F is held to 1e-10. A mean stress
+    that is zero to round-off has no place (NaN); at alpha = 0.25 it is far above round-off, and has."""
     from rtgel.fem.cell import drop_cell
 
     problem = NeoHookeanCell(drop_cell(pendant_drop(1.0, n_points=101), spec=COARSE), element="p2bubble_p1disc")
@@ -164,6 +165,12 @@ def test_the_problem_reports_the_stress_free_state_exactly():
     v = problem.validity()
     assert v["J_min"] == pytest.approx(1.0, abs=1e-10) and v["J_max"] == pytest.approx(1.0, abs=1e-10)
     assert abs(v["sigma_m_max"]) < 1e-9
+    # zero to round-off has no place (its argmax would be the solver's last bits)
+    assert np.isnan(v["sigma_m_r"]) and np.isnan(v["sigma_m_z"])
+    problem.set_alpha(0.25)
+    assert problem.newton()[0]
+    v = problem.validity()
+    assert v["sigma_m_max"] > 1e3 * SIGMA_M_ROUNDOFF and np.isfinite(v["sigma_m_r"]) and np.isfinite(v["sigma_m_z"])
 
 
 def test_fem_surface_uses_each_curve_up_to_its_first_unusable_point():

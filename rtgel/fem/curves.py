@@ -21,7 +21,7 @@ from .continuation import (  # noqa: F401  (the datasets' status codes, importab
     continuation,
 )
 from .material import Material
-from .neohooke import AxisPenalty, NeoHookeanCell
+from .neohooke import SIGMA_M_ROUNDOFF, AxisPenalty, NeoHookeanCell
 from .validity import STOP_REASONS
 from .newton import DIRECT_SOLVERS, NewtonSettings
 
@@ -200,6 +200,10 @@ def declare_missing(ds):
             var.attrs[MISSING_REASON] = "NaN: padding, the drop had fewer refinements"
         elif "alpha" in var.dims:
             var.attrs["ancillary_variables"] = "status"
+            if name in ("sigma_m_r", "sigma_m_z"):
+                var.attrs[MISSING_REASON] = (f"NaN where the largest mean stress is zero to round-off (below "
+                                             f"{SIGMA_M_ROUNDOFF:g} G: the stress-free state at alpha = 0), which "
+                                             "has no place; elsewhere as status says")
         elif "alpha_saved" in var.dims:
             var.attrs[MISSING_REASON] = "NaN at a saved alpha the continuation did not reach (alpha_stop)"
     return ds

@@ -58,6 +58,11 @@ ELEMENTS = ("taylor_hood", "p2bubble_p1disc", "p3bubble_p2disc")
 #: defined for (fem.mesh.order): (displacement order, bubble order, discontinuous pressure order).
 BUBBLE_ELEMENTS = {"p2bubble_p1disc": (2, 3, 1), "p3bubble_p2disc": (3, 4, 2)}
 
+#: A largest mean stress below this (in G) is zero to round-off (the stress-free state at alpha = 0,
+#: where |sigma_m| is 1e-10 to 1e-8 G and its place depends on the linear solver's last bits): it has
+#: no place, and sigma_m_r, sigma_m_z are NaN. At alpha = 0.25 it is already of order 0.1 G.
+SIGMA_M_ROUNDOFF = 1e-6
+
 
 @dataclass(frozen=True)
 class AxisPenalty:
@@ -335,7 +340,8 @@ class NeoHookeanCell(SaddlePointNewton):
         J_min, J_max: pointwise det F over the sample points of every element; J_mean_min,
         J_mean_max: the range of the elements' r-weighted means of det F (exactly 1 for
         p2bubble_p1disc, whose pressure tests det F = 1 element by element); sigma_m_max: the
-        largest mean stress over the sample points (in G), at reference (sigma_m_r, sigma_m_z).
+        largest mean stress over the sample points (in G), at reference (sigma_m_r, sigma_m_z; NaN
+        where it is zero to round-off, below SIGMA_M_ROUNDOFF).
         """
         import ngsolve as ng
 
@@ -344,10 +350,11 @@ class NeoHookeanCell(SaddlePointNewton):
         mesh = self.cell.mesh
         j_mean = np.asarray(ng.Integrate(self._J * ng.x * ng.dx, mesh, element_wise=True)) / self._element_moment
         k = int(np.argmax(values[:, 1]))
+        r, z = self._sample_rz[k] if abs(values[k, 1]) >= SIGMA_M_ROUNDOFF else (np.nan, np.nan)
         return dict(
             J_min=float(values[:, 0].min()), J_max=float(values[:, 0].max()),
             J_mean_min=float(j_mean.min()), J_mean_max=float(j_mean.max()),
-            sigma_m_max=float(values[k, 1]), sigma_m_r=float(self._sample_rz[k, 0]), sigma_m_z=float(self._sample_rz[k, 1]),
+            sigma_m_max=float(values[k, 1]), sigma_m_r=float(r), sigma_m_z=float(z),
         )
 
     def _constrained_tangent(self, penalty: float):
