@@ -60,7 +60,7 @@ BUBBLE_ELEMENTS = {"p2bubble_p1disc": (2, 3, 1), "p3bubble_p2disc": (3, 4, 2)}
 
 #: A largest mean stress below this (in G) is zero to round-off (the stress-free state at alpha = 0,
 #: where |sigma_m| is 1e-10 to 1e-8 G and its place depends on the linear solver's last bits): it has
-#: no place, and sigma_m_r, sigma_m_z are NaN. At alpha = 0.25 it is already of order 0.1 G.
+#: no place, and sigma_m_r, sigma_m_z are NaN. At alpha = 0.25 it is 0.21-0.30 G over the family.
 SIGMA_M_ROUNDOFF = 1e-6
 
 
