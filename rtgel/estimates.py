@@ -43,9 +43,11 @@ def _at(value, bound):
     return abs(value - bound) <= AT_BOUND_RTOL * abs(bound)
 
 
-def _heights(pf):
-    """The heights in a few words: how many, their range and median, beside the median drop of the fit."""
-    y, f = pf.y, pf.fits["eq3"]
+def _heights(pf, key):
+    """The heights in a few words: how many, their range and median, beside the median drop: of the Eq. 3
+    fit where `pf` has one (the same words for every fit of a pattern), else of fit `key` (the error
+    budget's refits of other surfaces have no Eq. 3 fit), else of the drops the fit was given."""
+    y, f = pf.y, pf.fits.get("eq3", pf.fits[key])
     mu, sigma = (f.mu, f.sigma) if np.isfinite(f.mu) else (pf.mu, pf.sigma)
     x_med = float(stats.TruncatedLogNormal(mu, sigma, pf.cut).ppf(0.5))
     return (f"{y.size} heights from {np.min(y):.4g} to {np.max(y):.4g} l_c, median {np.median(y):.4g} l_c against "
@@ -58,16 +60,16 @@ def _bound_problem(pf, key):
     lo, hi = search_bounds(pf, key)
     high_name = "the FEM surface's converged reach" if hi < float(pf.bounds[1]) else "the upper search bound"
     if _at(f.alpha_tilde, lo):
-        return (f"alpha~ sits at the lower search bound {lo:.4g}: {_heights(pf)}; hairs no longer than their drops "
+        return (f"alpha~ sits at the lower search bound {lo:.4g}: {_heights(pf, key)}; hairs no longer than their drops "
                 "show no stretching to measure (is the column the stretched pattern, and l_c right?)")
     if _at(f.alpha_tilde, hi):
-        return (f"alpha~ sits at {high_name} {hi:.4g}: {_heights(pf)}; the heights need more stretching than "
+        return (f"alpha~ sits at {high_name} {hi:.4g}: {_heights(pf, key)}; the heights need more stretching than "
                 "the search allows (check the unit and l_c, or widen the alpha~ bounds)")
     low_end = f.ci_low <= lo * (1 + AT_BOUND_RTOL) or getattr(f, "ci_low_at_bound", False)
     high_end = f.ci_high >= hi * (1 - AT_BOUND_RTOL) or getattr(f, "ci_high_at_bound", False)
     if low_end or high_end:
         which = " and ".join(w for w, at in ((f"the lower search bound {lo:.4g}", low_end), (f"{high_name} {hi:.4g}", high_end)) if at)
-        return (f"the {pf.level:g} interval of alpha~ reaches {which}: {_heights(pf)} do not pin alpha~ down "
+        return (f"the {pf.level:g} interval of alpha~ reaches {which}: {_heights(pf, key)} do not pin alpha~ down "
                 "(more hairs, or hairs clearly longer than the drops, are needed)")
     return None
 
@@ -100,7 +102,7 @@ def estimate_problem(pf, key="eq3"):
                 f"rho {pf.rho_kg_per_m3:g} kg/m^3, g_eff {pf.g_eff_m_per_s2:g} m/s^2, l_c {pf.lc_m:g} m are out of any real process")
     if pf.model == "robust" and not f.measurement_error_fixed and _at(f.measurement_error, stats.ERROR_CAP):
         return (f"the robust model needs its largest measurement error, sigma_m = {stats.ERROR_CAP:g} (the cap), to explain "
-                f"{_heights(pf)}: they do not look like one stretched pattern of Eq. 4")
+                f"{_heights(pf, key)}: they do not look like one stretched pattern of Eq. 4")
     return None
 
 

@@ -131,3 +131,20 @@ def test_the_budget_dataset_says_why_each_value_is_missing_and_reads_back(tmp_pa
     assert np.array_equal(np.isnan(back.delta_G_low_percent.values), status != 0)
     assert back.delta_G_low_percent.attrs["ancillary_variables"] == "status"
     assert str(back.note.values[0, 3]).startswith("no result")
+
+
+@pytest.mark.parametrize("valid_to, refused", [(4.4, True), (4.6, True), (5.0, False)])
+def test_a_variant_whose_interval_reaches_its_surface_s_end_gives_no_number_and_says_why(heights, valid_to, refused):
+    """A variant surface that reaches the pattern's estimate but not its whole interval (curves valid to
+    alpha = 4.4 or 4.6; the largest drops of this alpha~ = 2 pattern need about 4.3 at the estimate): the
+    interval ends at the surface's reach, a search bound, so the entry has no number and its note says
+    so in the terms of the heights. The variants are fitted without Eq. 3, whose fit the note's words
+    took their median drop from (a KeyError that stopped `snakemake sensitivity`). Curves valid to
+    alpha = 5 reach the whole interval: a number, and no reason."""
+    (entry,) = budget(heights).variant_entries([("short", "fem.film_height", family(SUBSET, valid_to=valid_to))], SUBSET)
+    if refused:
+        assert np.isnan(entry.G_Pa) and np.isnan(entry.delta_low_percent)
+        assert entry.note.startswith("no result:") and "interval of alpha~ reaches" in entry.note
+        assert "heights from" in entry.note and "median drop" in entry.note
+    else:
+        assert np.isfinite(entry.G_Pa) and np.isfinite(entry.delta_low_percent) and not entry.note.startswith("no result")
