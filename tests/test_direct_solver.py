@@ -15,7 +15,7 @@ from rtgel.fem.cell import MeshSpec, drop_cell
 from rtgel.fem.continuation import STATUS_CONVERGED, continuation
 from rtgel.fem.curves import alpha_grid
 from rtgel.fem.neohooke import NeoHookeanCell
-from rtgel.fem.newton import DIRECT_SOLVERS, DirectSolver, NewtonSettings, csr_matrix
+from rtgel.fem.newton import DIRECT_SOLVERS, DirectSolver, NewtonSettings, csr_matrix, free_mask
 from rtgel.pendant import pendant_drop
 
 COARSE = MeshSpec(maxh_rel=0.3, maxh_max=0.4, refine_foot=0.5, refine_tip=0.5)
@@ -52,7 +52,7 @@ def test_a_solve_satisfies_the_linear_system_on_the_free_dofs(solver, element, c
     assert all(curve.array("status") == STATUS_CONVERGED)
     problem.form.AssembleLinearization(problem.gf.vec)
     direct = DirectSolver(problem.form.mat, problem.freedofs, solver)
-    free = np.array([problem.freedofs[i] for i in range(len(problem.freedofs))], dtype=bool)
+    free = free_mask(problem.freedofs)
     b = problem.gf.vec.CreateVector()
     b.FV().NumPy()[:] = np.random.default_rng(3).standard_normal(len(b))
     x = problem.gf.vec.CreateVector()
@@ -73,7 +73,7 @@ def test_a_refactorisation_follows_the_matrix(solver):
     problem.gf.vec.data *= 2.0  # another state: the tangent there differs
     problem.form.AssembleLinearization(problem.gf.vec)
     direct.update()
-    free = np.array([problem.freedofs[i] for i in range(len(problem.freedofs))], dtype=bool)
+    free = free_mask(problem.freedofs)
     b, x = problem.gf.vec.CreateVector(), problem.gf.vec.CreateVector()
     b.FV().NumPy()[:] = 1.0
     direct.solve(b, x)

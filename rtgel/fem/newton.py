@@ -53,6 +53,11 @@ class NewtonSettings:
 DIRECT_SOLVERS = {"superlu": "SuperLU", "umfpack": "UMFPACK"}
 
 
+def free_mask(bits) -> np.ndarray:
+    """An NGSolve BitArray (free dofs) as a numpy boolean mask."""
+    return np.array([bits[i] for i in range(len(bits))], dtype=bool)
+
+
 def csr_matrix(mat):
     """An NGSolve sparse matrix as a scipy CSR matrix (a copy of its values)."""
     import scipy.sparse as sp
@@ -78,7 +83,7 @@ class DirectSolver:
         if kind == "umfpack":
             self._inv = mat.Inverse(freedofs, inverse="umfpack")
         else:
-            self._free = np.flatnonzero(np.array([freedofs[i] for i in range(len(freedofs))], dtype=bool))
+            self._free = np.flatnonzero(free_mask(freedofs))
             self.update()
 
     def update(self) -> None:
@@ -122,7 +127,7 @@ class SaddlePointNewton:
         self.freedofs = fes.FreeDofs(coupling=condense)
         # ... and where the residual carries equations (every free dof)
         free = fes.FreeDofs()
-        self._free_mask = np.array([free[i] for i in range(len(free))], dtype=bool)
+        self._free_mask = free_mask(free)
         self._rhs = gf.vec.CreateVector()
         self.res = gf.vec.CreateVector()
         self.du = gf.vec.CreateVector()
