@@ -125,11 +125,14 @@ class SurfaceTransform:
         # does not bracket
         missing = np.isnan(per_curve.T)
         values = np.where(missing, 0.0, per_curve.T)
-        W, L = self._weights(x), self._linear_weights(x)
-        hermite, linear = np.sum(W * values, axis=1), np.sum(L * values, axis=1)
-        complete = ~np.any((W != 0) & missing, axis=1)
-        bracketed = ~np.any((L != 0) & missing, axis=1)
-        return np.where(complete, hermite, np.where(bracketed, linear, np.nan))
+        W = self._weights(x)
+        out = np.sum(W * values, axis=1)
+        incomplete = np.any((W != 0) & missing, axis=1)
+        if np.any(incomplete):  # only there: the linear blend, or NaN where a bracketing curve has ended too
+            L = self._linear_weights(x[incomplete])
+            linear = np.sum(L * values[incomplete], axis=1)
+            out[incomplete] = np.where(np.any((L != 0) & missing[incomplete], axis=1), np.nan, linear)
+        return out
 
     def _interval(self, x):
         """(index j of the shapes h0_j <= x < h0_j+1 bracketing each drop, x clamped to the computed range)."""
