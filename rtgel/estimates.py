@@ -116,7 +116,8 @@ def require_estimate(pf, source, key="eq3"):
 def _no_estimate(f):
     """Fit `f` with every number that could pass for a result set to NaN (log-likelihood -inf, AIC inf)."""
     nan = float("nan")
-    return dataclasses.replace(f, alpha_tilde=nan, ci_low=nan, ci_high=nan, loglik=-np.inf, aic=np.inf)
+    hull = {"ci_disconnected": False} if hasattr(f, "ci_disconnected") else {}  # no interval, so no hull of one
+    return dataclasses.replace(f, alpha_tilde=nan, ci_low=nan, ci_high=nan, loglik=-np.inf, aic=np.inf, **hull)
 
 
 def withhold(pf):

@@ -427,6 +427,15 @@ def _fit_rows(name, pf: PatternFit, key, beta_note):
     return rows
 
 
+#: A Wilks set of alpha~ that is more than one interval (RobustFit.ci_disconnected) is given as its hull.
+HULL_NOTE = "the Wilks set is more than one interval: [low, high] is its hull, and alphas between its pieces lie outside it"
+
+
+def _hull_note(f):
+    """'; ' + HULL_NOTE where the interval of fit `f` is the hull of a set of several intervals, else ''."""
+    return f"; {HULL_NOTE}" if getattr(f, "ci_disconnected", False) else ""
+
+
 def _robust_variables(pf: PatternFit, key, grid):
     """The dataset variables of one robust fit: alpha~ and its Wilks interval, the nuisance parameters,
     likelihood, density of the observed heights, G, and the influence of the largest hairs and the flags."""
@@ -438,6 +447,9 @@ def _robust_variables(pf: PatternFit, key, grid):
         f"alpha_tilde_{key}_low": _scalar(f.ci_low, "1", f"{level:g} Wilks profile-likelihood interval, low ({label})"),
         f"alpha_tilde_{key}_high": _scalar(f.ci_high, "1", f"{level:g} Wilks profile-likelihood interval, high ({label})"),
         f"alpha_tilde_{key}_bc": _scalar(f.alpha_tilde_bc, "1", f"alpha~ (no support-edge bias to remove: the estimate; {label})"),
+        f"alpha_tilde_{key}_interval_disconnected": ((), np.int8(f.ci_disconnected), {"units": "1", "long_name": (
+            f"1 where the {level:g} Wilks set of alpha~ is more than one interval, whose hull alpha_tilde_{key}_low, _high "
+            f"(and G's interval) then give ({label})")}),
         f"loglik_{key}": _scalar(f.loglik, "1", f"maximised log-likelihood ({label}; joint fit: drops + hairs)"),
         f"aic_{key}": _scalar(f.aic, "1", f"AIC = 2 k - 2 loglik, k = {f.k} ({label})"),
         f"measurement_error_{key}": _scalar(f.measurement_error, "1", f"relative measurement error sigma_m (log-sd; {how(f.measurement_error_fixed)}; {label})"),
@@ -474,7 +486,7 @@ def _robust_rows(name, pf: PatternFit, key, beta_note, inf):
     f, level, joint = pf.fits[key], pf.level, pf.method == "joint"
     how = lambda fixed: "held fixed" if fixed else "estimated"  # noqa: E731
     rows = [
-        _row(name, key, "alpha_tilde", f.alpha_tilde, f.ci_low, f.ci_high, "1", f"ML of the observed-height likelihood (Eq. 4 with measurement error and contamination), {level:g} Wilks profile likelihood; beta: {beta_note if key == 'eq3' else 'FEM surface'}; method: {METHOD_NOTES[pf.method]}"),
+        _row(name, key, "alpha_tilde", f.alpha_tilde, f.ci_low, f.ci_high, "1", f"ML of the observed-height likelihood (Eq. 4 with measurement error and contamination), {level:g} Wilks profile likelihood; beta: {beta_note if key == 'eq3' else 'FEM surface'}; method: {METHOD_NOTES[pf.method]}{_hull_note(f)}"),
         _row(name, key, "measurement_error", f.measurement_error, note=f"sigma_m, {how(f.measurement_error_fixed)}" + ("" if f.measurement_error_fixed else f" on [{f.error_floor:g}, {stats.ERROR_CAP:g}]")),
         _row(name, key, "contamination", f.contamination, note=f"w, {how(f.contamination_fixed)}"),
         _row(name, key, "n_flagged", float(np.sum(inf.flagged)), note="hairs with contamination posterior > 0.5"),
@@ -494,7 +506,7 @@ def _robust_rows(name, pf: PatternFit, key, beta_note, inf):
         rows.append(_row(name, key, "beta_alpha_tilde", pf.beta * f.alpha_tilde, pf.beta * f.ci_low, pf.beta * f.ci_high, note="the identified product"))
     G = pf.shear_modulus(key)
     if G is not None:
-        rows.append(_row(name, key, "G", *G, "Pa", f"method: {pf.method}"))
+        rows.append(_row(name, key, "G", *G, "Pa", f"method: {pf.method}{_hull_note(f)}"))
     rows.append(_row(name, key, "loglik", f.loglik, note="drops + hairs" if joint else "hairs"))
     rows.append(_row(name, key, "aic", f.aic, note=f"k = {f.k}"))
     return rows

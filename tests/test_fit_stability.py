@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy import stats as sps
 
 from rtgel import stats
 from rtgel.datasets import read_dataset
+from rtgel.stats.robust_fits import _profile_interval
 
 from conftest import ROOT
 
@@ -116,3 +118,45 @@ def test_a_shorter_neighbour_does_not_end_the_surface_for_drops_it_does_not_brac
     assert cut_short.stretch(x, 2.0)[0] == pytest.approx(full.stretch(x, 2.0)[0], rel=1e-14)
     # the reach: the short curve limits only the drops it brackets (those below h0[1])
     assert cut_short.max_alpha_tilde(CUT) == pytest.approx(min(3.0 / h0[1], full.max_alpha_tilde(CUT)), rel=1e-2)
+
+
+# ------------------------------------------------------------------ a Wilks set of more than one interval
+
+
+#: chi2_1(0.95): twice the log-likelihood drop at the ends of a 95% Wilks interval
+Q95 = float(sps.chi2.ppf(0.95, 1))
+
+
+class _Profile:
+    """A profile log-likelihood in closed form, as _profile_interval reads it (P.point(a)[0]): twice its
+    drop below the maximum 0 is Q95 g(a), so the 95% Wilks set is {g <= 1}."""
+
+    def __init__(self, g):
+        self.g = g
+
+    def point(self, a):
+        return (-0.5 * Q95 * self.g(a),)
+
+
+def _interval(g, a_hat=1.5, bounds=(1e-3, 60.0)):
+    """_profile_interval of g's profile about its maximum a_hat, whose curvature is Q95 g''/2 = 4 Q95."""
+    return _profile_interval(_Profile(g), a_hat, 0.0, 4.0 * Q95, 0.95, bounds)
+
+
+def test_a_wilks_set_of_two_intervals_is_given_as_its_hull_and_says_so():
+    """Analytic profile: g = min(4 (a - 1.5)^2, 4 (a - 2.8)^2), two dips whose barrier between them (g = 1.69
+    at a = 2.15, 2 (l_hat - ell) = 6.5) is lower than the stepping looks beyond the threshold (chi2 + 4 =
+    7.8), so the set is [1, 2] U [2.3, 3.3]: the hull [1, 3.3], flagged. The ends are Brent roots of a
+    smooth function: 1e-9."""
+    (low, low_at), (high, high_at), disconnected = _interval(lambda a: min(4 * (a - 1.5) ** 2, 4 * (a - 2.8) ** 2))
+    assert low == pytest.approx(1.0, abs=1e-9) and high == pytest.approx(3.3, abs=1e-9)
+    assert disconnected and not low_at and not high_at
+
+
+def test_a_wilks_set_of_one_interval_is_not_flagged():
+    """Analytic profile g = 4 (a - 1.5)^2: the set is [1, 2], one interval; a second dip that stays above the
+    threshold (g = 1.2 + 4 (a - 2.8)^2 >= 1.2) does not make it two."""
+    (low, _), (high, _), disconnected = _interval(lambda a: 4 * (a - 1.5) ** 2)
+    assert low == pytest.approx(1.0, abs=1e-9) and high == pytest.approx(2.0, abs=1e-9) and not disconnected
+    (low, _), (high, _), disconnected = _interval(lambda a: min(4 * (a - 1.5) ** 2, 1.2 + 4 * (a - 2.8) ** 2))
+    assert high == pytest.approx(2.0, abs=1e-9) and not disconnected

@@ -261,3 +261,43 @@ def test_workflow_refuses_the_bound_as_fig4c_s_answer(tmp_path):
     assert proc.returncode != 0 and not (tmp_path / target).exists()
     assert not (tmp_path / "results/fits/G_synthetic_fig4c_vps8.csv").exists()
     assert "upper search bound 1" in proc.stderr + proc.stdout + logs
+
+
+# ------------------------------------------------------------------ an interval that is the hull of several
+
+
+def _as_hull(pf):
+    """pf with its Eq. 3 fit's interval flagged as the hull of a Wilks set of more than one interval."""
+    import dataclasses
+
+    return dataclasses.replace(pf, fits={**pf.fits, "eq3": dataclasses.replace(pf.fits["eq3"], ci_disconnected=True)})
+
+
+def test_an_interval_that_is_a_hull_says_so_in_dataset_table_and_cli(monkeypatch):
+    """Principle 1 (an answer says how far to trust it): a Wilks set of more than one interval
+    (tests/test_fit_stability.py finds one on an analytic profile) is reported as a hull by the fit_G dataset
+    (a 0/1 variable), the summary rows of alpha~ and G, and fit-hairs' text and JSON; one interval is not."""
+    from rtgel.fits import HULL_NOTE
+    from rtgel.stats import robust_fits
+
+    pf = fit_pattern(read_heights(EXAMPLE, lc_m=LC_M), 0.29, LC_M, 10.0, 1070.0)
+    for fit, flag in ((pf, 0), (_as_hull(pf), 1)):
+        ds, rows = pattern_tables("mine", fit, "value")
+        assert int(ds["alpha_tilde_eq3_interval_disconnected"]) == flag
+        notes = [r["note"] for r in rows if r["fit"] == "eq3" and r["quantity"] in ("alpha_tilde", "G")]
+        assert len(notes) == 2 and all((HULL_NOTE in n) == bool(flag) for n in notes), notes
+
+    argv = ["fit-hairs", EXAMPLE, "--omega2", "1000"]
+    code, text, _ = _run(argv)
+    assert code == 0 and "hull" not in text and json.loads(_run(argv + ["--json"])[1])["interval_disconnected"] is False
+    real = robust_fits._profile_interval
+    monkeypatch.setattr(robust_fits, "_profile_interval", lambda *a: real(*a)[:2] + (True,))
+    code, text, _ = _run(argv)
+    assert code == 0 and HULL_NOTE in text and "(hull: the Wilks set is more than one interval)" in text
+    assert json.loads(_run(argv + ["--json"])[1])["interval_disconnected"] is True
+
+
+def test_a_withheld_fit_is_no_hull():
+    """A fit withheld for its search bound has no interval, so its hull flag is 0 beside the NaN interval."""
+    ds, _ = pattern_tables("short", _as_hull(fit_pattern(_short_hairs(), 0.29, LC_M, 10.0, 1070.0)), "value")
+    assert np.isnan(float(ds["alpha_tilde_eq3_low"])) and int(ds["alpha_tilde_eq3_interval_disconnected"]) == 0

@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import model, params, stats
 from ..estimates import outlier_text, outliers, require_estimate
-from ..fits import MODELS, PatternFit, fit_pattern, one_sided_note
+from ..fits import HULL_NOTE, MODELS, PatternFit, fit_pattern, one_sided_note
 from ..measurements import MIN_FIT_HEIGHTS, read_heights
 from .options import (acceleration, beta_exponent, capillary_length_mm, cut, density, level, log_median, log_sd, named_by, number, radius, speed,
                       surface_tension)
@@ -151,6 +151,7 @@ def _summary(args, pf: PatternFit) -> dict:
         "ci_low_at_support_edge": fit.ci_low_at_edge,
         "estimate_at_support_edge": fit.mle_at_edge,
         "interval_one_sided": fit.interval_one_sided,
+        "interval_disconnected": bool(getattr(fit, "ci_disconnected", False)),
         "alpha_tilde_min": exact_only("alpha_tilde_min"),
         "loglik": fit.loglik,
         "ks_statistic": exact_only("ks_statistic"),
@@ -174,6 +175,8 @@ def _table(r, fit) -> str:
     a_note = " (low end: support edge)" if r["ci_low_at_support_edge"] else ""
     if one_sided:
         a_note = " " + one_sided_note(fit, "alpha_tilde_interval")
+    if r["interval_disconnected"]:
+        a_note += " (hull: the Wilks set is more than one interval)"
     rows = [
         ("quantity", "estimate", f"{pct} interval"),
         ("alpha~", f"{r['alpha_tilde']:.4g}", f"[{r['alpha_tilde_low']:.4g}, {r['alpha_tilde_high']:.4g}]" + a_note),
@@ -210,6 +213,8 @@ def _table(r, fit) -> str:
                      f"log-likelihood {r['loglik']:.6g}{joint}")
     else:
         lines.append(f"KS statistic {r['ks_statistic']:.3g} (p = {r['ks_pvalue']:.3g}, optimistic: parameters fitted); log-likelihood {r['loglik']:.6g}{joint}")
+    if r["interval_disconnected"]:
+        lines.append(f"The {pct} interval of alpha~ (and so of G): {HULL_NOTE}.")
     if r["outliers"]:
         lines.append(f"outliers (contamination posterior > 0.5, data rows from 1): {outlier_text(r['outliers'])}")
     if "G_Pa" not in r:
