@@ -13,7 +13,6 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .. import stats
 from ..datasets import atomic_path
 
 
@@ -65,6 +64,10 @@ def stored_cut(ds: xr.Dataset):
 
 def fit_initial_density(hairs: xr.Dataset, x):
     """The initial distribution a hair set's G fit used (mu, sigma and cut of that fit, Eq. 4)."""
+    # imported here: rtgel.stats pulls in scipy.stats (about 1 s of a figure job's start), which the
+    # figures that draw no density do not need
+    from .. import stats
+
     return stats.TruncatedLogNormal(float(hairs.attrs["mu"]), float(hairs.attrs["sigma"]), stored_cut(hairs)).pdf(x)
 
 
