@@ -48,6 +48,18 @@ REFINEMENT_GROWTH = 4
 MAX_FEM_DOFS = 600_000
 #: The defaults of rtgel.fem.adapt.AdaptSettings the estimate uses (the tests check they agree).
 ADAPT_DEFAULTS = {"enabled": True, "max_refinements": 12, "max_dofs": 12000}
+#: Degrees of freedom per triangle of each mixed element (fem.element), u and p together, on the cells'
+#: meshes of h0 = 0.5, 1, 2 (5.2-5.3, 9.6 and 19.8-19.9 measured).
+DOFS_PER_TRIANGLE = {"taylor_hood": 5.3, "p2bubble_p1disc": 9.7, "p3bubble_p2disc": 20.0}
+#: A job's own Snakemake process, which a SLURM job's memory limit counts beside the FEM's
+#: (benchmarks/slurm_resources.md: about 130 MB).
+JOB_PROCESS_BYTES = 130e6
+#: A FEM job asks for this times its estimate: fem_job_bytes fits its uniform-refinement measurements to
+#: 3%, and a curve refined inside the continuation peaked 8% above it (970 MB at 118.7k dofs).
+FEM_MEMORY_MARGIN = 1.25
+#: Least memory (MB) a FEM job asks for: what every FEM rule asked before the estimate, 2-3 times the
+#: default mesh's peak.
+MIN_FEM_JOB_MB = 1000
 #: Most tetrahedra of one 3D wedge (6069 at the defaults; at about 16000, 93.7k dofs, one factorisation
 #: takes 87 s and a curve 750 s of CPU, docs/physics.md#the-hexagonal-cell-in-3d; the limit allows 2.5 times that).
 MAX_FEM3D_ELEMENTS = 40_000
@@ -124,15 +136,41 @@ def wedge_elements(mesh, h0, film_height, apothem) -> float:
     return TETRAHEDRA_PER_VOLUME * WEDGE_FRACTION * n
 
 
-def _check_fem(cfg):
-    fem = cfg["fem"]
-    load_points(fem["alpha_max"], fem["alpha_step"], "fem", MAX_LOAD_POINTS)
+def _largest_cell(cfg, fem):
+    """(h0, estimated triangles) of the largest initial mesh of the FEM section `fem` over every drop of
+    config `cfg` that is run with it (the family, the stability limit, the figures' drops)."""
     radius = fem.get("cell_radius", DEFAULT_CELL_RADIUS)
     drops = list(cfg["shapes"]["h0_over_lc"]) + list(cfg["figures"]["drop_to_hair"]["h0_over_lc"]) \
         + list(cfg["figures"]["stretching"]["h0_over_lc"])
     if cfg["shapes"]["include_stability_limit"]:
         drops.append(STABILITY_LIMIT_H0)
-    h0, n = max(((h, cell_elements(fem["mesh"], h, fem["film_height"], radius)) for h in drops), key=lambda p: p[1])
+    return max(((h, cell_elements(fem["mesh"], h, fem["film_height"], radius)) for h in drops), key=lambda p: p[1])
+
+
+def fem_job_dofs(cfg, fem=None, adapt=True) -> float:
+    """The most dofs one FEM job of section `fem` (cfg["fem"] when None) can reach: its largest initial mesh,
+    or, where it refines (`adapt` and fem.adapt on), REFINEMENT_GROWTH times fem.adapt.max_dofs, if more."""
+    fem = cfg["fem"] if fem is None else fem
+    dofs = _largest_cell(cfg, fem)[1] * DOFS_PER_TRIANGLE.get(fem.get("element", "p2bubble_p1disc"), max(DOFS_PER_TRIANGLE.values()))
+    settings = {**ADAPT_DEFAULTS, **(fem.get("adapt") or {})}
+    if adapt and settings["enabled"] and settings["max_refinements"] > 0:
+        dofs = max(dofs, REFINEMENT_GROWTH * settings["max_dofs"])
+    return dofs
+
+
+def fem_job_mb(cfg, fem=None, adapt=True) -> int:
+    """Memory (MB) one FEM job of section `fem` asks its executor for (the rules' mem_mb, which SLURM
+    enforces): FEM_MEMORY_MARGIN times the estimate at its most dofs (fem_job_dofs, fem_job_bytes) plus
+    the job's own Snakemake process, rounded up to 100 MB, and at least MIN_FEM_JOB_MB. `adapt`: False
+    for the figures' runs, which never refine (rtgel.fem.figure_drops)."""
+    estimate = FEM_MEMORY_MARGIN * (fem_job_bytes(fem_job_dofs(cfg, fem, adapt)) + JOB_PROCESS_BYTES) / 1e6
+    return max(MIN_FEM_JOB_MB, 100 * math.ceil(estimate / 100))
+
+
+def _check_fem(cfg):
+    fem = cfg["fem"]
+    load_points(fem["alpha_max"], fem["alpha_step"], "fem", MAX_LOAD_POINTS)
+    h0, n = _largest_cell(cfg, fem)
     if n > MAX_FEM_ELEMENTS:
         _refuse("fem.mesh", f"a mesh (for the drop h0 = {h0:g} l_c) with a number of triangles", n, MAX_FEM_ELEMENTS,
                 f"triangles of one FEM job, about {FEM_BYTES_PER_ELEMENT / 1e3:.0f} kB of memory each: "

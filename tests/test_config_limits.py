@@ -155,6 +155,82 @@ def test_the_3d_estimate_is_within_a_factor_two_of_netgens_wedge():
     assert 0.8 <= estimate / actual <= 2.0, (estimate, actual)
 
 
+def test_the_dofs_per_triangle_are_the_elements_own():
+    """Independent of the estimate: NGSolve's mixed spaces (rtgel.fem.neohooke.mixed_space) on the cells of
+    h0 = 0.5, 1 and 2 l_c have 0.95-1 times the dofs per triangle config_limits counts, for every element
+    the schema allows (the count may err high: it only sizes a memory request)."""
+    from rtgel import pendant
+    from rtgel.config_values import SCHEMA
+    from rtgel.fem.cell import CELL_RADIUS, FILM_HEIGHT, MeshSpec, drop_cell
+    from rtgel.fem.neohooke import mixed_space
+
+    elements = yaml.safe_load(SCHEMA.read_text())["properties"]["fem"]["properties"]["element"]["enum"]
+    assert sorted(elements) == sorted(config_limits.DOFS_PER_TRIANGLE)
+    for h0 in (0.5, 1.0, 2.0):
+        for element, per_triangle in config_limits.DOFS_PER_TRIANGLE.items():
+            order = 3 if element == "p3bubble_p2disc" else 2
+            mesh = drop_cell(pendant.pendant_drop(h0, 101), FILM_HEIGHT, CELL_RADIUS, MeshSpec(order=order)).mesh
+            fes, _ = mixed_space(mesh, order, element, True)
+            assert 0.95 <= fes.ndof / mesh.ne / per_triangle <= 1.0, (h0, element, fes.ndof / mesh.ne)
+
+
+def _fem_job_requests(cfg, tmp_path, target="figures"):
+    """{rule: mem_mb} of the FEM jobs a dry run of `target` with `cfg` plans, as Snakemake prints them."""
+    import re
+
+    proc = run_snakemake(tmp_path, cfg, target, "-n")
+    requests = {}
+    for block in re.split(r"\n\s*\n", proc.stdout + proc.stderr):  # one block per planned job
+        rule, mb = re.search(r"^(?:local)?rule (\w+):", block, re.M), re.search(r"mem_mb=(\d+)", block)
+        if rule and "fem" in rule[1] and mb:
+            requests.setdefault(rule[1], set()).add(int(mb[1]))
+    assert requests, proc.stdout[-2000:]
+    return requests
+
+
+def test_a_fem_job_asks_for_the_memory_its_mesh_can_reach(tmp_path):
+    """The FEM jobs' mem_mb (which SLURM enforces) follows the most dofs the config lets a mesh reach:
+    the floor of 1000 MB for the tiny config; with fem.adapt.max_dofs 100000 the curves' jobs ask for
+    fem_job_mb's estimate, above the 970 MB such a job peaked at (docs/design.md#job-sizes), while the
+    figures' runs, which never refine, keep the floor; so does a sensitivity variant with that budget, beside
+    one without it. The SLURM profile sets no mem_mb for the FEM rules,
+    which would replace the estimate."""
+    cfg = tiny_config()
+    assert _fem_job_requests(cfg, tmp_path / "tiny") == {"fem": {1000}, "fem_figure_drop_to_hair": {1000}, "fem_figure_stretching": {1000}}
+    cfg["fem"]["adapt"]["max_dofs"] = 100_000
+    requests = _fem_job_requests(cfg, tmp_path / "budget")
+    assert requests["fem"] == {config_limits.fem_job_mb(cfg)} and config_limits.fem_job_mb(cfg) > 970
+    assert requests["fem_figure_stretching"] == {1000}
+    # a sensitivity variant asks for its own mesh's memory, the others keep the main section's
+    cfg = tiny_config()
+    cfg["sensitivity"] = {"h0_over_lc": [1.0], "variants": [{"name": "budget", "fem": {"adapt": {"max_dofs": 100_000}}},
+                                                            {"name": "film_half", "fem": {"film_height": 0.025}}]}
+    assert _fem_job_requests(cfg, tmp_path / "variants", "sensitivity")["sensitivity_fem"] == {1000, requests["fem"].pop()}
+    with open(Path(__file__).parents[1] / "profiles" / "slurm" / "config.yaml") as f:
+        profile = yaml.safe_load(f)
+    assert not any("mem_mb" in (profile["set-resources"].get(rule) or {}) for rule in ("fem", "sensitivity_fem", "fem_figure_drop_to_hair", "fem_figure_stretching"))
+
+
+def test_the_memory_request_grows_with_the_mesh_the_config_allows():
+    """Monotone in what sets the mesh: a larger refinement budget, a finer mesh, a higher order never ask
+    for less; the request covers the measured peaks (docs/design.md#job-sizes: 527 MB for the
+    fem_reach overlay, 970 MB with max_dofs 100000 over it, both 40000+ dofs of the order-3 element)."""
+    from conftest import load_config, overlaid_config, ROOT
+
+    cfg = load_config()
+    budgets = [config_limits.fem_job_mb({**cfg, "fem": {**cfg["fem"], "adapt": {**cfg["fem"]["adapt"], "max_dofs": n}}})
+               for n in (1000, 12000, 40000, 100000, 150000)]
+    assert budgets == sorted(budgets) and budgets[0] == config_limits.MIN_FEM_JOB_MB
+    fine = copy.deepcopy(cfg)
+    fine["fem"]["mesh"].update(maxh_rel=0.15 / 4, maxh_max=0.25 / 4, maxh_min=0.05 / 4, film_layers=4)
+    fine["fem"]["adapt"]["enabled"] = False
+    assert config_limits.fem_job_mb(fine) > config_limits.fem_job_mb(fine, fem={**fine["fem"], "mesh": cfg["fem"]["mesh"]})
+    overlay = overlaid_config(ROOT / "configs" / "fem_reach.yaml")
+    assert config_limits.fem_job_mb(overlay) >= 527 * config_limits.FEM_MEMORY_MARGIN
+    overlay["fem"]["adapt"]["max_dofs"] = 100_000
+    assert config_limits.fem_job_mb(overlay) >= 970 * config_limits.FEM_MEMORY_MARGIN
+
+
 def test_the_estimates_constants_are_the_librarys():
     """The numbers rtgel.config_limits keeps (so that start-up imports neither netgen nor scipy) agree with
     the library: the WedgeSpec and AdaptSettings defaults, the cell radius pi sqrt(2), the stability limit of Eq. 5 (to the

@@ -19,13 +19,14 @@ default-resources:
   runtime: 10             # minutes
   mem_mb: 1000
   cpus_per_task: 1
+# The FEM rules (fem, sensitivity_fem, fem_figure_*) ask for the memory their config's largest mesh needs
+# (rtgel.config_limits.fem_job_mb: 1000 MB at the defaults, more with a finer fem.mesh or a larger
+# fem.adapt.max_dofs), so they are not set here: a value here would replace that estimate.
 set-resources:
-  fem:                    # one job per drop shape: 4-10 CPU s and 395 MB at the default mesh;
-    runtime: 30           # time and memory grow about in proportion to the dofs (finer fem.mesh)
-    mem_mb: 1000
-  sensitivity_fem:        # the FEM job of one drop under one sensitivity variant: as fem (the same mesh
-    runtime: 30           # and solver; a variant that refines fem.mesh needs more, in proportion to the dofs)
-    mem_mb: 1000
+  fem:                    # one job per drop shape: 4-15 CPU s and 395 MB at the default mesh;
+    runtime: 30           # time grows faster than the dofs (finer fem.mesh, larger fem.adapt.max_dofs)
+  sensitivity_fem:        # the FEM job of one drop under one sensitivity variant: as fem
+    runtime: 30
   # error_budget_pattern (the refits of one pattern, 2-5 CPU s, 210 MB) and the budget's figures take the
   # default resources above
   fem3d_axisymmetry:      # the 3D check (snakemake all): ~9 CPU min at the default 3D mesh (28-35k dofs),

@@ -3,6 +3,7 @@
 
 import functools
 
+from rtgel.config_limits import fem_job_mb
 from rtgel.runs import file_checksums
 from rtgel.config import (
     check_config,

@@ -21,7 +21,8 @@ rule fem:
         fem=without_threads("fem"),
     threads: config["fem"]["threads"]
     resources:
-        mem_mb=1000,
+        # the estimate at the most dofs its mesh can reach (rtgel.config_limits.fem_job_mb), >= 1000
+        mem_mb=fem_job_mb(config),
         runtime=30,
     script:
         "../../scripts/fem_curve.py"
@@ -57,7 +58,7 @@ rule fem_figure_drop_to_hair:
         shapes=shape_settings(),
     threads: config["fem"]["threads"]
     resources:
-        mem_mb=1000,
+        mem_mb=fem_job_mb(config, adapt=False),  # the figures' runs never refine
         runtime=30,
     script:
         "../../scripts/fem_figure_drop_to_hair.py"
@@ -77,7 +78,7 @@ rule fem_figure_stretching:
         shapes=shape_settings(),
     threads: config["fem"]["threads"]
     resources:
-        mem_mb=1000,
+        mem_mb=fem_job_mb(config, adapt=False),  # the figures' runs never refine
         runtime=30,
     script:
         "../../scripts/fem_figure_stretching.py"

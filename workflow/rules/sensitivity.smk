@@ -34,7 +34,8 @@ rule sensitivity_fem:
         fem=variant_params,
     threads: config["fem"]["threads"]
     resources:
-        mem_mb=1000,
+        # the variant's own estimate: a variant that refines the mesh asks for more
+        mem_mb=lambda wildcards: fem_job_mb(config, variant_fem(config, wildcards.variant)),
         runtime=30,
     script:
         "../../scripts/fem_curve.py"
