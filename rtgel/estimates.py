@@ -4,8 +4,10 @@ A fit of rtgel.fits.fit_pattern that finds no alpha~ returns NaN (the exact mode
 within the bounds can stretch a drop below the stability limit to the largest height; the FEM surface
 beyond its converged reach). An estimate pressed against a search bound, or an interval that reaches one,
 is no estimate either: the bound, not the heights, set that number (hairs no longer than the drops, two
-hairs, five equal ones, a beta or l_c that makes every alpha~ alike). Nor is a G that is not a finite
-number, nor a robust fit that needs its measurement error at the cap or calls most heights contamination.
+hairs, five equal ones, a beta or l_c that makes every alpha~ alike), nor a robust estimate on a cliff of
+its likelihood (a model that stops giving the heights a density right beside it, where the maximiser then
+stops as on a bound). Nor is a G that is not a finite number, nor a robust fit that needs its measurement
+error at the cap or calls most heights contamination.
 
 The workflow's fit_G rule and `fit-hairs` refuse such a pattern with ``require_estimate`` instead of
 writing the bound as a result; a compared model's (or the FEM surface's) refused fit is written as NaN
@@ -18,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+from scipy import stats as sps
 
 from . import stats
 
@@ -27,6 +30,12 @@ MAX_FLAGGED_FRACTION = 0.5
 #: An estimate or interval end within this relative distance of a search bound is "at" it: the maximisers stop
 #: on a bound to ~1e-9 (rtgel.stats.intervals nudges the edge by 1e-9), far inside this.
 AT_BOUND_RTOL = 1e-6
+#: A robust estimate's profile log-likelihood is read this fraction of its interval's width to either side
+#: (``_cliff``): about a smooth maximum it is lower there by ~1e-5 (half of (2 x 1.96 x 1e-3)^2), far
+#: inside the interval's threshold; beside a cliff it is outside the interval already.
+CLIFF_PROBE = 1e-3
+#: ... and higher than the reported maximum by at most this (the maximisers stop at a gain < 1e-7).
+MAX_GAIN_BESIDE = 1e-2
 #: Posterior probability of the contamination above which the robust model treats a height as an outlier.
 OUTLIER_POSTERIOR = 0.5
 
@@ -54,6 +63,26 @@ def _heights(pf, key):
             f"a median drop of {x_med:.4g} l_c")
 
 
+def _cliff(pf, key):
+    """(alpha~, log-likelihood) of a point CLIFF_PROBE of the interval's width beside robust fit `key`'s estimate
+    (within the search bounds) where the profile is no finite number, falls outside the interval, or rises
+    above the reported maximum by more than MAX_GAIN_BESIDE: the estimate sits on a cliff of the likelihood,
+    not at a smooth maximum. None where it is one (or the fit is not robust: the exact model's support edge
+    is a cliff by design, rtgel.stats.alpha_fits)."""
+    f = pf.fits[key]
+    if pf.model != "robust" or not np.all(np.isfinite([f.alpha_tilde, f.ci_low, f.ci_high])):
+        return None
+    lo, hi = search_bounds(pf, key)
+    step = CLIFF_PROBE * (f.ci_high - f.ci_low)
+    threshold = f.loglik - 0.5 * float(sps.chi2.ppf(pf.level, 1))
+    for a in (f.alpha_tilde - step, f.alpha_tilde + step):
+        if lo <= a <= hi:
+            ell = stats.profile_loglike(pf.y, f, a, pf.transforms[key], pf.drops)
+            if not (np.isfinite(ell) and threshold <= ell <= f.loglik + MAX_GAIN_BESIDE):
+                return a, ell
+    return None
+
+
 def _bound_problem(pf, key):
     """Why the estimate or interval of fit `key` is set by a search bound, not by the heights (None if not)."""
     f = pf.fits[key]
@@ -71,6 +100,11 @@ def _bound_problem(pf, key):
         which = " and ".join(w for w, at in ((f"the lower search bound {lo:.4g}", low_end), (f"{high_name} {hi:.4g}", high_end)) if at)
         return (f"the {pf.level:g} interval of alpha~ reaches {which}: {_heights(pf, key)} do not pin alpha~ down "
                 "(more hairs, or hairs clearly longer than the drops, are needed)")
+    if cliff := _cliff(pf, key):
+        model = "the FEM surface" if key == "fem" else "the stretch model"
+        return (f"alpha~ = {f.alpha_tilde:.6g} sits on a cliff of the likelihood, not at a maximum: at alpha~ = {cliff[0]:.6g}, "
+                f"a thousandth of its interval's width away, the log-likelihood is {cliff[1]:.6g} against {f.loglik:.6g}; "
+                f"{model} gives {_heights(pf, key)} no smooth likelihood there (is it complete up to its reach?)")
     return None
 
 

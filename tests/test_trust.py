@@ -301,3 +301,53 @@ def test_a_withheld_fit_is_no_hull():
     """A fit withheld for its search bound has no interval, so its hull flag is 0 beside the NaN interval."""
     ds, _ = pattern_tables("short", _as_hull(fit_pattern(_short_hairs(), 0.29, LC_M, 10.0, 1070.0)), "value")
     assert np.isnan(float(ds["alpha_tilde_eq3_low"])) and int(ds["alpha_tilde_eq3_interval_disconnected"]) == 0
+
+
+# ------------------------------------------------------------------ an estimate on a cliff of the likelihood
+
+
+class _EndsBeforeItsReach(stats.Eq3Transform):
+    """Eq. 3 that gives no density beyond alpha~ = end while claiming the whole range (max_alpha_tilde inf):
+    the kind of defect a FEM surface with a curve cut short inside its stencil had, which put 4D's
+    FEM-surface estimate on such a cliff (docs/physics.md#transform)."""
+
+    def __init__(self, end):
+        super().__init__(0.29)
+        self.end = end
+
+    def forward(self, x, alpha_tilde):
+        return super().forward(x, alpha_tilde) if alpha_tilde <= self.end else np.full(np.shape(x), np.nan)
+
+    def inverse(self, y, alpha_tilde, cut=None):
+        if alpha_tilde > self.end:
+            return np.full(np.shape(y), np.nan), np.full(np.shape(y), np.nan)
+        return super().inverse(y, alpha_tilde, cut)
+
+
+def _cliff_pattern(end):
+    """380 hairs of Eq. 3 at alpha~ = 6 (the paper's log-normal and cut) fitted with _EndsBeforeItsReach(end)."""
+    import dataclasses
+
+    x = stats.TruncatedLogNormal(stats.PAPER_MU, stats.PAPER_SIGMA, stats.DEFAULT_CUT).rvs(380, np.random.default_rng(3))
+    y = stats.Eq3Transform(0.29).forward(x, 6.0)
+    pf = fit_pattern(y, 0.29, LC_M, 10.0, 1070.0)
+    transform = _EndsBeforeItsReach(end)
+    fit = stats.fit_alpha_tilde_robust(y, transform, mu=stats.PAPER_MU, sigma=stats.PAPER_SIGMA, cut=stats.DEFAULT_CUT, measurement_error=None)
+    return dataclasses.replace(pf, fits={"eq3": fit}, transforms={"eq3": transform})
+
+
+def test_an_estimate_on_a_cliff_of_the_likelihood_is_refused():
+    """Principle 1: a model that stops giving the heights a density at alpha~ = 4, inside the search bounds,
+    while the heights want 6, leaves the maximiser at 4.0000 with an interval ending there; that is the
+    model's end, not the heights' answer (the log-likelihood falls by ~2000 just beyond it). Refused with
+    the words, and written as NaN with them; the same transform ending at 8, beyond the maximum, is a
+    regular fit (the probe reads a smooth maximum, ~1e-5 below it)."""
+    pf = _cliff_pattern(4.0)
+    assert pf.fits["eq3"].alpha_tilde == pytest.approx(4.0, rel=1e-4)  # what was reported as an estimate
+    problem = estimate_problem(pf)
+    assert problem and "cliff of the likelihood" in problem, problem
+    ds, rows = pattern_tables("cliff", pf, "value")
+    assert np.isnan(float(ds["alpha_tilde_eq3"])) and "cliff" in ds.attrs["no_estimate_eq3"]
+    regular = _cliff_pattern(8.0)
+    assert estimate_problem(regular) is None
+    assert regular.fits["eq3"].ci_low < 6.0 < regular.fits["eq3"].ci_high
