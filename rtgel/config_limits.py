@@ -151,7 +151,7 @@ def fem_job_dofs(cfg, fem=None, adapt=True) -> float:
     """The most dofs one FEM job of section `fem` (cfg["fem"] when None) can reach: its largest initial mesh,
     or, where it refines (`adapt` and fem.adapt on), REFINEMENT_GROWTH times fem.adapt.max_dofs, if more."""
     fem = cfg["fem"] if fem is None else fem
-    dofs = _largest_cell(cfg, fem)[1] * DOFS_PER_TRIANGLE.get(fem.get("element", "p2bubble_p1disc"), max(DOFS_PER_TRIANGLE.values()))
+    dofs = _largest_cell(cfg, fem)[1] * DOFS_PER_TRIANGLE[fem["element"]]
     settings = {**ADAPT_DEFAULTS, **(fem.get("adapt") or {})}
     if adapt and settings["enabled"] and settings["max_refinements"] > 0:
         dofs = max(dofs, REFINEMENT_GROWTH * settings["max_dofs"])

@@ -225,6 +225,7 @@ def test_the_memory_request_grows_with_the_mesh_the_config_allows():
     fine["fem"]["mesh"].update(maxh_rel=0.15 / 4, maxh_max=0.25 / 4, maxh_min=0.05 / 4, film_layers=4)
     fine["fem"]["adapt"]["enabled"] = False
     assert config_limits.fem_job_mb(fine) > config_limits.fem_job_mb(fine, fem={**fine["fem"], "mesh": cfg["fem"]["mesh"]})
+    assert config_limits.fem_job_mb(fine, fem={**fine["fem"], "element": "p3bubble_p2disc"}) > config_limits.fem_job_mb(fine)
     overlay = overlaid_config(ROOT / "configs" / "fem_reach.yaml")
     assert config_limits.fem_job_mb(overlay) >= 527 * config_limits.FEM_MEMORY_MARGIN
     overlay["fem"]["adapt"]["max_dofs"] = 100_000
