@@ -20,7 +20,6 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from scipy import stats as sps
 
 from . import stats
 
@@ -74,7 +73,7 @@ def _cliff(pf, key):
         return None
     lo, hi = search_bounds(pf, key)
     step = CLIFF_PROBE * (f.ci_high - f.ci_low)
-    threshold = f.loglik - 0.5 * float(sps.chi2.ppf(pf.level, 1))
+    threshold = f.loglik - 0.5 * stats.wilks_threshold(pf.level)  # the interval's own end
     for a in (f.alpha_tilde - step, f.alpha_tilde + step):
         if lo <= a <= hi:
             ell = stats.profile_loglike(pf.y, f, a, pf.transforms[key], pf.drops)

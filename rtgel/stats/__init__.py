@@ -32,6 +32,7 @@ from .robust_fits import (
     fit_alpha_tilde_robust_joint,
     influence,
     profile_loglike,
+    wilks_threshold,
 )
 from .lognormal import DEFAULT_CUT, PAPER_MU, PAPER_SIGMA, LogNormalFit, TruncatedLogNormal, fit_initial
 from .transforms import Eq3Transform, SurfaceTransform, fem_stretch_table
@@ -73,4 +74,5 @@ __all__ = [
     "reference_h0",
     "shear_modulus",
     "shear_modulus_interval",
+    "wilks_threshold",
 ]

@@ -213,6 +213,12 @@ _BEYOND = 4.0
 _MAX_STEPS = 60
 
 
+def wilks_threshold(level) -> float:
+    """2 (l_hat - ell_p) at the ends of the `level` Wilks interval of a robust fit: chi2_1(level) (the fit is
+    regular, docs/physics.md#observed-heights)."""
+    return float(sps.chi2.ppf(level, 1))
+
+
 def _profile_interval(P, a_hat, l_hat, curv, level, bounds):
     """Wilks interval {a : 2 (l_hat - ell_p(a)) <= chi2_1(level)}: ((low, at bound), (high, at bound), disconnected).
 
@@ -225,7 +231,7 @@ def _profile_interval(P, a_hat, l_hat, curv, level, bounds):
     the end returned is its outermost crossing (the interval is the set's hull; `disconnected` says so).
     An end not crossed before the bound is the bound (at bound True).
     """
-    q = float(sps.chi2.ppf(level, 1))
+    q = wilks_threshold(level)
     target = math.sqrt(q)
     far = math.sqrt(q + _BEYOND)
 
