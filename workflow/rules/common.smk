@@ -41,6 +41,12 @@ ARCHIVE = f"{RESULTS}/archive"
 COMPARE = f"{RESULTS}/compare"
 REPORT = "../report"
 
+# The longest chain of `figures`: shapes, the FEM jobs, fem_collect, and then fit_beta (which also waits
+# for the initial drop set: synthetic_data, fit_initial), eq3_bias (the longest job after the FEM) and its
+# figure. On few cores its jobs go first whenever they are ready; the short jobs that wait for none of
+# them fill the cores beside it (README: a clean run). Priorities do not enter a job's rerun triggers.
+LONGEST_CHAIN = 10
+
 
 check_config(config, colour_memo=COLOUR_MEMO, schema_memo=SCHEMA_MEMO)
 

@@ -13,10 +13,7 @@ rule fem:
         f"{FEM_CURVES}/{{key}}.nc",
     log:
         f"{LOGS}/fem/{{key}}.log",
-    # the family's curves are the longest chain of `figures` (shapes, fem, fem_collect, the fits, the
-    # figures that read them): on few cores they go before the short jobs that wait for nothing of
-    # theirs, which then fill the cores while the fits run
-    priority: 10
+    priority: LONGEST_CHAIN
     params:
         fem=without_threads("fem"),
     threads: config["fem"]["threads"]
@@ -36,6 +33,7 @@ rule fem_collect:
         FEM_DATASET,
     log:
         f"{LOGS}/fem_collect.log",
+    priority: LONGEST_CHAIN
     params:
         fem=without_threads("fem"),
     script:

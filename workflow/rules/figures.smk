@@ -135,6 +135,7 @@ rule figure_eq3_bias:
         **figure_outputs("eq3_bias"),
     log:
         f"{LOGS}/figure_eq3_bias.log",
+    priority: LONGEST_CHAIN
     params:
         plotting=figure_plotting("eq3_bias"),
     script:

@@ -22,6 +22,7 @@ rule synthetic_data:
         nc=f"{SYNTHETIC}/synthetic.nc",
     log:
         f"{LOGS}/synthetic_data.log",
+    priority: LONGEST_CHAIN
     params:
         synthetic=config["synthetic"],
     script:
@@ -37,6 +38,7 @@ rule fit_initial:
         csv=f"{FITS}/initial_{{dataset}}.csv",
     log:
         f"{LOGS}/fit_initial_{{dataset}}.log",
+    priority: LONGEST_CHAIN
     params:
         spec=spec_param,
         experiment=experiment_param,
@@ -56,6 +58,7 @@ rule fit_beta:
         csv=f"{FITS}/beta.csv",
     log:
         f"{LOGS}/fit_beta.log",
+    priority: LONGEST_CHAIN
     params:
         fit=config["fit"],
     script:
@@ -132,6 +135,7 @@ rule eq3_bias:
         f"{FITS}/eq3_bias.nc",
     log:
         f"{LOGS}/eq3_bias.log",
+    priority: LONGEST_CHAIN
     params:
         study=config["eq3_bias"],
         synthetic=config["synthetic"],
