@@ -19,6 +19,7 @@ import gzip
 import hashlib
 import io
 import json
+import math
 import platform
 import re
 import subprocess
@@ -53,9 +54,14 @@ MAX_MANIFEST_BYTES = 16 << 20
 #: Deepest nesting of JSON arrays and objects in a manifest (the format has 3 levels).
 MAX_MANIFEST_DEPTH = 8
 #: Largest member `compare` loads as a dataset: each is read into memory whole (NetCDF from memory,
-#: CSV by pandas), so this bounds the memory per member, and `compare` holds one dataset per side at a
-#: time (DatasetReader). The workflow's largest dataset is ~1.3 MB.
+#: CSV by pandas), so this bounds the bytes read per member (what they decode to: MAX_DECODED_BYTES), and
+#: `compare` holds one dataset per side at a time (DatasetReader). The workflow's largest dataset is ~1.3 MB.
 MAX_DATASET_BYTES = 256 << 20
+#: Largest a NetCDF dataset may decode to, from its header, before any value is read: a compressed
+#: variable of zeros is a few MB on disk and GBs decoded (a decompression bomb), so MAX_DATASET_BYTES
+#: alone does not bound the memory. The same 256 MiB, counted as `compare` holds the values (each at
+#: least a float64, its astype(float)); the workflow's largest dataset decodes to a few MB.
+MAX_DECODED_BYTES = 256 << 20
 #: Longest file name (bytes) most file systems take, less the temporary suffix of an atomic write.
 MAX_NAME_BYTES = 255 - 24
 #: Time stamp of every member (1 January 2021, the paper's year), so archives do not depend on when
@@ -485,10 +491,34 @@ def _nc_dataset(data: bytes, name: str):
     from .datasets import stored_integers
 
     nc = netCDF4.Dataset(name, mode="r", memory=data)
+    try:
+        _check_decoded_size(nc)
+    except ArchiveError:
+        nc.close()
+        raise
     # as rtgel.datasets.read_dataset reads it: the stored values (an integer sentinel is a value, and its
     # declaration as _FillValue is metadata), the variables a `coordinates` attribute names as variables
     with xr.open_dataset(xr.backends.NetCDF4DataStore(nc), decode_coords=False) as ds:
         return stored_integers(ds.load())
+
+
+def _decoded_bytes(variable) -> int:
+    """The bytes a NetCDF variable's values take once read and compared, from its header alone: its
+    shape times its item size, at least 8: compare holds numbers as float64, and a text value as a
+    pointer (its characters lie in HDF5's heap, which no filter compresses: within MAX_DATASET_BYTES)."""
+    return math.prod(variable.shape) * max(getattr(variable.dtype, "itemsize", 0), 8)
+
+
+def _check_decoded_size(nc) -> None:
+    """ArchiveError naming the largest variable when the variables xarray reads (the root group's)
+    decode to more than MAX_DECODED_BYTES together: checked before a value is decompressed."""
+    sizes = {name: _decoded_bytes(v) for name, v in nc.variables.items()}
+    total = sum(sizes.values())
+    if total > MAX_DECODED_BYTES:
+        largest = max(sizes, key=sizes.get)
+        raise ArchiveError(f"variable {largest!r} {nc.variables[largest].shape} decodes to {sizes[largest]} bytes, the dataset "
+                           f"to {total} in all: more than the {MAX_DECODED_BYTES} a dataset is decoded into "
+                           "(rtgel.archive.MAX_DECODED_BYTES)")
 
 
 def _load(name: str, data: bytes):
@@ -508,7 +538,8 @@ class DatasetReader(Mapping):
     caller: memory holds the datasets the caller holds, and `compare` holds one per side.
 
     A lookup checks the dataset's size (its file's, or its member's header) against MAX_DATASET_BYTES,
-    reads its bytes, decodes them and drops them; every error names the file or member (ArchiveError).
+    reads its bytes, checks what a NetCDF decodes to (its header) against MAX_DECODED_BYTES, decodes them
+    and drops them; every error names the file or member (ArchiveError).
     """
 
     def __init__(self, keys):
@@ -613,19 +644,37 @@ class _ArchiveDatasets(DatasetReader):
             self._headers = {}
 
 
+def _results_root(source: Path) -> Path:
+    """The folder whose datasets a results folder `source` holds: its results/ if it has one, else itself."""
+    return source / RESULTS_PREFIX if (source / RESULTS_PREFIX).is_dir() else source
+
+
+def _folder_files(source: Path) -> dict[str, Path]:
+    """The datasets of a results folder by key (path relative to _results_root), in sorted order."""
+    root = _results_root(source)
+    files = {}
+    for p in sorted(root.rglob("*")):
+        rel = p.relative_to(root).as_posix()
+        if p.is_file() and is_dataset_path(rel):
+            files[rel] = p
+    return files
+
+
+def read_paths(source) -> list[Path]:
+    """The files reading the result set `source` opens: the archive, or the folder and each of its
+    datasets (one may be a link to a file elsewhere), so that an output can be kept off all of them."""
+    source = Path(source)
+    return [source, *_folder_files(source).values()] if source.is_dir() else [source]
+
+
 def open_result_set(source) -> ResultSet:
     """An archive (verified first) or a results folder (or a folder holding results/) as a ResultSet whose
     datasets are read one at a time, at each lookup (DatasetReader); close it (or use it in `with`)."""
     source = Path(source)
     if source.is_dir():
-        root = source / RESULTS_PREFIX if (source / RESULTS_PREFIX).is_dir() else source
-        files = {}
-        for p in sorted(root.rglob("*")):
-            rel = p.relative_to(root).as_posix()
-            if p.is_file() and is_dataset_path(rel):
-                files[rel] = p
+        files = _folder_files(source)
         if not files:
-            raise ArchiveError(f"{source}: no datasets (*.nc, *.csv) found under {root}")
+            raise ArchiveError(f"{source}: no datasets (*.nc, *.csv) found under {_results_root(source)}")
         return ResultSet(str(source), _FolderDatasets(files))
     if not source.exists():
         raise ArchiveError(f"{source}: no such archive or folder")

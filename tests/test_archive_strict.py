@@ -206,3 +206,52 @@ def test_compare_report_elsewhere_is_written(tmp_path):
     a = build(tmp_path)
     assert main(["compare", str(a), str(a), "-o", str(tmp_path / "report.md")]) == 0
     assert (tmp_path / "report.md").read_text().strip()
+
+
+def _inputs(tmp_path):
+    """Every kind of file `compare A B --config tol.yaml` reads, run in a folder holding config.yaml: the
+    archive A, a dataset of the results folder B that links to a file outside it (symbolic and hard
+    link), and the two configs; {name: (path, argv of a compare that reads it)}."""
+    a = build(tmp_path / "a")
+    b = tmp_path / "b"
+    build(b)
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    for kind, link in (("symbolic", os.symlink), ("hard", os.link)):
+        target = outside / f"{kind}.csv"
+        target.write_text("case,value\nfirst,1.5\n")
+        link(target, b / "results/fits" / f"{kind}.csv")
+    (tmp_path / "config.yaml").write_text("archive: {compare: {rtol: 1.0e-6}}\n")
+    (tmp_path / "tol.yaml").write_text("archive: {compare: {rtol: 1.0e-6}}\n")
+    plain = ["compare", str(a), str(b)]
+    return {
+        "archive A": (a, plain),
+        "dataset linked into B (symbolic link)": (outside / "symbolic.csv", plain),
+        "dataset linked into B (hard link)": (outside / "hard.csv", plain),
+        "--config FILE": (tmp_path / "tol.yaml", [*plain, "--config", "tol.yaml"]),
+        "./config.yaml, read without --config": (tmp_path / "config.yaml", plain),
+    }
+
+
+@pytest.mark.parametrize("what", ["archive A", "dataset linked into B (symbolic link)", "dataset linked into B (hard link)",
+                                  "--config FILE", "./config.yaml, read without --config"])
+def test_compare_report_over_any_file_it_reads_is_refused(tmp_path, monkeypatch, capsys, what):
+    """Principle: every file compare reads is an input of the -o check, the ones it finds (./config.yaml,
+    the datasets of a results folder, wherever their links lead) as the ones it is given; the report over
+    one is refused before anything is written, in one line naming -o, the file unchanged. Before:
+    `compare A B -o config.yaml` in a folder holding config.yaml replaced the config with the report."""
+    monkeypatch.chdir(tmp_path)
+    path, argv = _inputs(tmp_path)[what]
+    before = path.read_bytes()
+    assert main([*argv, "-o", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: cannot compare: -o {path}: ") and err.count("\n") == 1, err
+    assert path.read_bytes() == before
+
+
+def test_compare_report_over_config_yaml_is_written_when_another_config_is_read(tmp_path, monkeypatch):
+    """Against over-refusal: with --config FILE, ./config.yaml is not read, so it is no input (and -o may replace it)."""
+    monkeypatch.chdir(tmp_path)
+    path, argv = _inputs(tmp_path)["--config FILE"]
+    assert main([*argv, "-o", "config.yaml"]) == 1  # compared: B has the two linked tables A lacks
+    assert (tmp_path / "config.yaml").read_text().startswith("# Comparison of result sets")

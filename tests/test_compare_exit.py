@@ -181,3 +181,33 @@ def test_principle_exit_codes_mean_agree_differ_cannot_compare(sides, tmp_path):
     assert differ.returncode == 1 and "FAIL" in differ.stdout
     assert run_cli(tmp_path, a, other, "--config", "tol.yaml", "--rtol", "-1").returncode == 2
     assert run_cli(tmp_path, a, tmp_path / "nowhere").returncode == 2
+
+
+@pytest.mark.parametrize("option", ["-o", "--output", "--config"])
+def test_empty_path_case_exits_2_naming_the_option(sides, capsys, option):
+    """Probe: `compare A B -o ''` wrote the report to standard output (an empty path read as "no -o") and
+    exited 0; `--config ''` read ./config.yaml instead. An empty path names no file: exit 2, one line
+    naming the option, nothing on standard output."""
+    a, folder = sides
+    assert compare_main([str(a), str(folder), option, ""]) == 2
+    out, err = capsys.readouterr()
+    named = "-o" if option == "--output" else option
+    assert out == "" and err == f"error: cannot compare: {named} '': an empty path names no file\n"
+
+
+def test_dataset_that_decodes_over_the_bound_case_exits_2_naming_it(sides, tmp_path, monkeypatch, capsys):
+    """Probe: a NetCDF dataset whose variables decode to more than rtgel.archive.MAX_DECODED_BYTES (lowered
+    here to one byte under lambda_alpha.nc's) exits 2, naming the file, the variable and the size, in one
+    line without traceback; at the bound it compares (exit 0)."""
+    from rtgel import archive
+
+    a, folder = sides
+    decoded = 8 * (2 * 11 * 2 + 2 + 11)  # lambda and status (h0 2 x alpha 11), their coordinates: float64 each
+    monkeypatch.setattr(archive, "MAX_DECODED_BYTES", decoded - 1)
+    for args in ([folder, a], [a, folder]):
+        assert compare_main([str(x) for x in args]) == 2
+        err = capsys.readouterr().err
+        assert "lambda_alpha.nc" in err and "variable 'lambda' (2, 11) decodes to 176 bytes" in err, err
+        assert err.count("\n") == 1 and "Traceback" not in err
+    monkeypatch.setattr(archive, "MAX_DECODED_BYTES", decoded)
+    assert compare_main([str(a), str(folder)]) == 0

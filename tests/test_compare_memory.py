@@ -9,6 +9,8 @@ count is of datasets read and not yet released, whatever their size (no timing, 
 from __future__ import annotations
 
 import io
+import subprocess
+import sys
 import tarfile
 import weakref
 
@@ -168,3 +170,111 @@ def test_oversized_dataset_is_refused_when_opened_pair_by_pair(sides, monkeypatc
         a, b = sides[kind]
         with pytest.raises(ArchiveError, match="more than the 100 a dataset is loaded with"):
             compare(a, b)
+
+
+# ------------------------------------------------------------------ what a dataset decodes to (decompression bombs)
+
+#: Values of each variable of the compressed datasets below: 8 MB as float64, a few kB with zlib.
+N = 1_000_000
+
+
+def zeros_netcdf(path, dtypes=("f8",), n=N):
+    """A NetCDF4 file of zlib-compressed variables of `n` zeros (one per dtype, named v0, v1, ...) on a
+    dimension without coordinate variable: a few kB on disk, n x 8 bytes a variable as compared."""
+    import netCDF4
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with netCDF4.Dataset(path, "w") as nc:
+        nc.createDimension("n", n)
+        for i, dtype in enumerate(dtypes):
+            nc.createVariable(f"v{i}", dtype, ("n",), zlib=True, complevel=9)[:] = np.zeros(n, dtype)
+    return path
+
+
+@pytest.fixture
+def bombs(tmp_path):
+    """{'folder': (A, B), 'archive': (A, B)}: sides whose one dataset is zeros.nc, one float64 variable of N zeros."""
+    out = {"folder": [], "archive": []}
+    for side in "AB":
+        zeros_netcdf(tmp_path / side / "results/bomb/zeros.nc")
+        out["folder"].append(tmp_path / side)
+        out["archive"].append(tmp_path / f"{side}.tar.gz")
+        write_archive(out["archive"][-1], ["results/bomb/zeros.nc"], name=f"bomb-{side}", config=CONFIG, root=tmp_path / side)
+    return out
+
+
+@pytest.mark.parametrize("kind, where", [("folder", "A/results/bomb/zeros.nc"), ("archive", "A.tar.gz: member results/bomb/zeros.nc")])
+def test_variable_decoding_over_the_bound_is_refused_by_name_before_it_is_read(bombs, monkeypatch, kind, where):
+    """A variable whose values decode to more than MAX_DECODED_BYTES (lowered here to one byte under it; the
+    file is a few kB) is refused from its header, naming the file or member, the variable and its size,
+    before xarray reads a value (xarray made to fail if called): the bound on disk alone let 1.9 MB of
+    compressed zeros decode to 2 GB."""
+    assert bombs["folder"][0].joinpath("results/bomb/zeros.nc").stat().st_size < archive.MAX_DATASET_BYTES // 1000
+    monkeypatch.setattr(archive, "MAX_DECODED_BYTES", 8 * N - 1)
+    monkeypatch.setattr(xr, "open_dataset", lambda *a, **k: pytest.fail("values read before the size was checked"))
+    with pytest.raises(ArchiveError) as refused:
+        compare(*bombs[kind])
+    message = str(refused.value)
+    assert where in message and f"variable 'v0' ({N},) decodes to {8 * N} bytes" in message
+    assert f"more than the {8 * N - 1} a dataset is decoded into" in message and "\n" not in message
+
+
+@pytest.mark.parametrize("kind", ["folder", "archive"])
+def test_variable_decoding_to_the_bound_is_still_compared(bombs, monkeypatch, kind):
+    """Against over-refusal: a variable that decodes to exactly MAX_DECODED_BYTES (lowered here) is compared."""
+    monkeypatch.setattr(archive, "MAX_DECODED_BYTES", 8 * N)
+    rows, _, _ = compare(*bombs[kind])
+    assert [(r.variable, r.status, r.compared) for r in rows] == [("v0", "ok", N)]
+
+
+@pytest.mark.parametrize("dtype", ["f8", "f4", "i2", "i1", "u1"])
+def test_every_value_counts_as_the_float64_it_is_compared_as(tmp_path, monkeypatch, dtype):
+    """compare turns numbers into float64 (astype(float)): a variable of narrower integers or floats counts
+    8 bytes a value, so N int8 values are refused under 8 N bytes and compared at 8 N."""
+    path = zeros_netcdf(tmp_path / "results/zeros.nc", dtypes=(dtype,))
+    monkeypatch.setattr(archive, "MAX_DECODED_BYTES", 8 * N - 1)
+    with pytest.raises(ArchiveError, match=f"variable 'v0' \\({N},\\) decodes to {8 * N} bytes"):
+        compare(tmp_path, tmp_path)
+    monkeypatch.setattr(archive, "MAX_DECODED_BYTES", 8 * N)
+    assert compare(path.parent, path.parent)[0][0].status == "ok"
+
+
+def test_variables_decoding_over_the_bound_together_are_refused(tmp_path, monkeypatch):
+    """The bound is per dataset, which is loaded whole: three variables each under it but over it together
+    are refused, naming the largest and the total (a dataset of many just-small-enough variables is a bomb too)."""
+    zeros_netcdf(tmp_path / "results/three.nc", dtypes=("f8", "f8", "f8"))
+    monkeypatch.setattr(archive, "MAX_DECODED_BYTES", 3 * 8 * N - 1)
+    with pytest.raises(ArchiveError, match=f"decodes to {8 * N} bytes, the dataset to {3 * 8 * N} in all: more than"):
+        compare(tmp_path, tmp_path)
+    monkeypatch.setattr(archive, "MAX_DECODED_BYTES", 3 * 8 * N)
+    assert [r.status for r in compare(tmp_path, tmp_path)[0]] == ["ok"] * 3
+
+
+def test_compare_cli_refuses_a_bomb_in_bounded_memory(tmp_path):
+    """The issue's case at the default bound, as the command runs it (a child process, its peak memory from
+    its own rusage): 40 M float64 values (320 MB decoded, over 256 MiB) exit 2 with one line naming the file
+    and the variable, no traceback, and the child stays below what decoding one side would take. The values
+    are never written, so the file holds no chunk (a few kB) and reads as 40 M fill values: the bomb costs
+    the test nothing to make (and is kept small enough that code without the bound survives it)."""
+    import netCDF4
+
+    n = 40_000_000
+    path = tmp_path / "A/results/bomb/zeros.nc"
+    path.parent.mkdir(parents=True)
+    with netCDF4.Dataset(path, "w") as nc:
+        nc.createDimension("n", n)
+        nc.createVariable("zeros", "f8", ("n",), zlib=True)
+    assert path.stat().st_size < 100_000
+    # The child's own peak from /proc/self/status (VmHWM, of the memory it has since its exec): its rusage
+    # would count the test process's memory too, which a forked child holds until the exec.
+    child = ("import atexit, runpy, sys\n"
+             "atexit.register(lambda: open('peak', 'w').write(next(l for l in open('/proc/self/status') if l.startswith('VmHWM'))))\n"
+             "sys.argv = ['rtgel', 'compare', 'A', 'A', '--config', '/dev/null']\n"
+             "runpy.run_module('rtgel', run_name='__main__')\n")
+    proc = subprocess.run([sys.executable, "-c", child], cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    message = proc.stderr
+    assert proc.returncode == 2, message
+    assert message.count("\n") == 1 and "Traceback" not in message
+    assert f"A/results/bomb/zeros.nc: cannot be read as a dataset: variable 'zeros' ({n},) decodes to {8 * n} bytes" in message
+    peak_kb = int((tmp_path / "peak").read_text().split()[1])  # "VmHWM:  149224 kB"
+    assert peak_kb * 1024 < 320e6, f"peak {peak_kb / 1024:.0f} MiB"

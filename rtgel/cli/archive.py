@@ -3,8 +3,10 @@
 verify exits 0 if every checksum and the manifest agree, 1 otherwise (naming each bad member).
 compare exits 0 if A and B agree within tolerance, 1 if they differ, and 2 whenever it could not
 compare them: a side missing, unreadable, not verifying or holding no dataset, a tolerance option
-that is not a finite number >= 0, or a tolerance config that cannot be read (named). Exit 1 thus
-always means a finished comparison that found differences.
+that is not a finite number >= 0, a tolerance config that cannot be read (named), a dataset that would
+decode to more than rtgel.archive.MAX_DECODED_BYTES, or a report path (-o) that is empty or names a file
+it reads (./config.yaml too, when it reads that one). Exit 1 thus always means a finished comparison
+that found differences.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import os
 import sys
 from pathlib import Path
 
-from ..archive import ArchiveError, verify_archive
+from ..archive import ArchiveError, read_paths, verify_archive
 from ..compare import DEFAULT_ATOL, DEFAULT_RTOL, Tolerances, check_tolerance, compare
 from ..datasets import atomic_path
 from . import options
@@ -91,15 +93,40 @@ def _config_tolerances(path) -> dict | None:
     return (cfg.get("archive") or {}).get("compare")
 
 
-def _tolerances(args) -> Tolerances:
-    """The tolerances: --config FILE (or ./config.yaml, if present) overridden by --rtol/--atol."""
-    config_path = args.config or ("config.yaml" if Path("config.yaml").is_file() else None)
+def _require_named(path, option) -> None:
+    """ValueError naming `option` when its path is empty: '' names no file, and taken as "not given" it
+    would send the report to standard output (-o) or read ./config.yaml instead (--config)."""
+    if path == "":
+        raise ValueError(f"{option} '': an empty path names no file")
+
+
+def _config_path(args) -> str | None:
+    """The tolerance config compare reads: --config FILE, else ./config.yaml if present, else none."""
+    if args.config is not None:
+        _require_named(args.config, "--config")
+        return args.config
+    return "config.yaml" if Path("config.yaml").is_file() else None
+
+
+def _check_output(args, config_path) -> None:
+    """ValueError naming -o when the report path is empty, is or lies in a file or folder compare reads
+    (A, B, each dataset of a results folder, the tolerance config, named by --config or found in the
+    current folder), or cannot become a file: checked before a dataset is read or anything is written."""
+    _require_named(args.output, "-o")
+    inputs = [*read_paths(args.a), *read_paths(args.b), *([config_path] if config_path else [])]
+    require_output_apart(args.output, "-o", inputs=inputs)
+    require_output_file(args.output, "-o")
+
+
+def _tolerances(args, config_path) -> Tolerances:
+    """The tolerances: the config `config_path` (--config FILE, or ./config.yaml, _config_path), if any,
+    overridden by --rtol/--atol."""
     if config_path is None:
         return Tolerances.from_config(None, rtol=args.rtol, atol=args.atol)
     try:
         section = _config_tolerances(config_path)
     except ValueError as exc:
-        if args.config:
+        if args.config is not None:
             raise
         raise ValueError(f"{exc}\n(./config.yaml is read because it is in the current folder; --config FILE names another)") from None
     return Tolerances.from_config(section, rtol=args.rtol, atol=args.atol, source=f"{config_path}: archive.compare")
@@ -109,10 +136,10 @@ def run_compare(args) -> int:
     """Compare `args.a` with `args.b`: exit 0 if they agree within tolerance, 1 if not, 2 if they
     could not be compared (whatever the reason: exit 1 must only ever mean "they differ")."""
     try:
-        if args.output:
-            require_output_apart(args.output, "-o", inputs=[args.a, args.b] + ([args.config] if args.config else []))
-            require_output_file(args.output, "-o")
-        tol = _tolerances(args)
+        config_path = _config_path(args)
+        if args.output is not None:
+            _check_output(args, config_path)
+        tol = _tolerances(args, config_path)
         rows, md, table = compare(args.a, args.b, tol)
     except (ArchiveError, OSError, ValueError) as exc:
         print(f"error: cannot compare: {exc}", file=sys.stderr)
@@ -122,7 +149,7 @@ def run_compare(args) -> int:
         return EXIT_ERROR
     report = md if args.format == "md" else table
     try:
-        if args.output:
+        if args.output is not None:
             with atomic_path(args.output) as tmp:
                 Path(tmp).write_text(report)
         else:
