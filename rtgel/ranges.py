@@ -10,7 +10,21 @@ by the other in the same words. NaN passes every comparison, so finiteness is te
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
+
+#: A number as a CSV cell or an option writes it: ASCII digits, an optional point and exponent (the groups
+#: are unambiguous, so a long text is matched in linear time). float() takes more and reads it silently:
+#: '1_2' as 12, '1e5_0' as 1e50, Arabic-Indic or fullwidth digits ('١٢', '１２') as 12.
+_PLAIN_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+#: The words float() reads as NaN or infinity (any case, signed): refused as non-finite, not as text.
+_NON_FINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
+
+
+def spelled_as_number(text: str) -> bool:
+    """Whether `text` (stripped) spells a number as a CSV file or a command line does: plain decimal digits,
+    or one of the words for NaN and infinity (which the ranges then refuse as non-finite)."""
+    return bool(_PLAIN_NUMBER.fullmatch(text) or _NON_FINITE.fullmatch(text))
 
 
 @dataclass(frozen=True)
@@ -43,6 +57,8 @@ class Range:
 
     def require(self, value, name: str):
         """`value` as a float, or ValueError naming `name` with the problem."""
+        if isinstance(value, bool):  # float(True) is 1.0, but a yes/no is no quantity
+            raise ValueError(f"{name} must be a number, got {value!r}")
         try:
             number = float(value)
         except (TypeError, ValueError):
@@ -51,6 +67,17 @@ class Range:
         if problem is not None:
             raise ValueError(f"{name} {problem}")
         return number
+
+
+def level_text(level) -> str:
+    """A confidence level as written in every output, to twelve digits: 0.9999999 stays itself (not 1, as
+    six significant digits would round it, which is no level)."""
+    return f"{float(level):.12g}"
+
+
+def level_percent(level) -> str:
+    """A confidence level in percent, to ten digits: 95%, 99.99999%."""
+    return f"{100 * float(level):.10g}%"
 
 
 #: A confidence level in [0.5, 1): below one half an "interval" is narrower than the estimate's own
@@ -73,6 +100,13 @@ SURFACE_TENSION = Range(1e-4, 10.0, low_open=False)
 RADIUS = Range(1e-4, 100.0, low_open=False)
 #: rotation speed (rpm)
 SPEED = Range(0, 1e6)
+#: acceleration jump g_eff (m/s^2)
+ACCELERATION = Range(1e-6, 1e9, low_open=False)
+#: shear modulus G (Pa): from the softest gel to steel
+MODULUS = Range(1e-6, 1e12, low_open=False)
+#: alpha~ = rho g_eff l_c / G of a design (the fits search 1e-3 to 60; the paper's hairs tear off near alpha = 20):
+#: beyond 1e3 a stretch model's hairs are longer than any drop could be drawn, so no prediction is made there.
+ALPHA_TILDE = Range(1e-3, 1e3, low_open=False)
 #: compare's relative tolerance, in [0, 1): at 1 and above |a - b| <= rtol max(|a|, |b|) passes any two
 #: numbers of one sign, so the comparison would say nothing.
 RELATIVE_TOLERANCE = Range(0, 1, low_open=False, high_open=True)

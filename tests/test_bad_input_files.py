@@ -97,14 +97,14 @@ def _declare(tmp_path, content, kind="hairs"):
 def test_declared_hair_file_is_refused_at_start_up(tmp_path, content, words):
     """Before: a one-hair file passed the start-up check and failed in fit_G without the file name."""
     cfg, path = _declare(tmp_path, content)
-    with pytest.raises(MeasurementError) as info:
+    with pytest.raises(ValueError) as info:
         check_config(cfg)
     assert str(path) in str(info.value) and words in str(info.value)
 
 
 def test_declared_drop_file_above_the_stability_limit_is_refused_at_start_up(tmp_path):
     cfg, path = _declare(tmp_path, "h0_over_lc\n1.0\n2.5\n", kind="drops")
-    with pytest.raises(MeasurementError, match=r"row 2: drop height 2\.5 l_c is above the stability limit"):
+    with pytest.raises(ValueError, match=r"row 2: drop height 2\.5 l_c is above the stability limit"):
         check_config(cfg)
 
 
@@ -218,3 +218,107 @@ def test_fit_G_of_a_declared_file_with_an_absurd_height(tmp_path, model):
         log = (tmp_path / "run" / "results" / "logs").glob("fit_G_mine*")
         text = proc.stdout + proc.stderr + "".join(p.read_text() for p in log)
         assert "row 41" in text and str(path) in text
+
+
+# ------------------------------------------------------------------ a declared unit against the column's own, on every path
+
+
+@pytest.mark.parametrize("kind, column", [("hairs", "h_over_lc"), ("drops", "h0_over_lc")])
+def test_config_unit_contradicting_the_column_is_refused_at_start_up(tmp_path, kind, column):
+    """The config's measurements[].unit reaches read_heights like the options: unit mm on a column stating l_c is
+    refused at start-up, naming the file, the column and the unit; unit lc on it is read."""
+    cfg, path = _declare(tmp_path, f"{column}\n0.8\n1.2\n", kind=kind)
+    cfg["measurements"][0]["unit"] = "mm"
+    with pytest.raises(ValueError) as info:
+        check_config(cfg)
+    assert str(path) in str(info.value) and f"column {column!r} states its unit, lc," in str(info.value)
+    cfg["measurements"][0]["unit"] = "lc"
+    check_config(cfg)
+
+
+@pytest.mark.parametrize("option", ["--unit", "--drops-unit"])
+def test_cli_unit_contradicting_the_column_is_refused(tmp_path, capsys, option):
+    """fit-hairs --unit mm on h_over_lc (and --drops-unit mm on h0_over_lc): exit 2 naming the column and the
+    unit, no fit; before, the heights in l_c were read as millimetres."""
+    from rtgel.cli import main
+
+    hairs = _write(tmp_path, "h_over_lc\n" + "\n".join(f"{v:.6g}" for v in stats.HairDistribution(1.93).rvs(50, random_state=3)) + "\n")
+    drops = _write(tmp_path, "h0_over_lc\n0.8\n1.0\n1.2\n", name="d.csv")
+    args = ["fit-hairs", str(hairs), "--lc-mm", "0.42", "--drops", str(drops), option, "mm"]
+    assert main(args) == 2
+    column = "h_over_lc" if option == "--unit" else "h0_over_lc"
+    err = capsys.readouterr().err
+    assert f"column {column!r} states its unit, lc, but the unit declared is 'mm'" in err, err
+
+
+# ------------------------------------------------------------------ the speeds of a drop file
+
+
+def _drop_file(tmp_path, speed):
+    return _write(tmp_path, f"drop,omega2_rpm,h0_mm,h_mm\na,500,0.4,0.5\na,{speed},0.4,0.55\n", name="steps.csv")
+
+
+@pytest.mark.parametrize("cell", ["600", "1e6", "1000000.5", "5e8", "1e308", "0", "-600", "1e-300", "nan", "inf", "fast"])
+def test_drop_file_speeds_are_refused_as_the_omega2_option_refuses_them(tmp_path, cell):
+    """Before: omega2_rpm was read as a height: 5e8 rpm passed (G 4e13 Pa), 1e308 was 'no hair is that long'.
+    A speed of the file is refused exactly when --omega2 refuses it (rtgel.ranges.SPEED), by file, row and
+    column, in the option's words for a finite number; the message is about a speed, never a height."""
+    import argparse
+
+    from rtgel.cli.options import speed
+
+    try:
+        speed(cell)
+        refused_by_option = None
+    except argparse.ArgumentTypeError as exc:
+        refused_by_option = str(exc)
+    path = _drop_file(tmp_path, cell)
+    if refused_by_option is None:
+        assert calibration.read_drops(path, lc_m=LC_M).omega2_rpm[1] == float(cell)
+        return
+    with pytest.raises(MeasurementError) as info:
+        calibration.read_drops(path, lc_m=LC_M)
+    msg = str(info.value)
+    assert msg.startswith(f"{path}, row 2 (line 3): ") and "speed" in msg and "'omega2_rpm'" in msg, msg
+    assert "height" not in msg and "hair" not in msg
+    if cell not in ("nan", "inf", "fast"):
+        assert refused_by_option in msg
+
+
+@pytest.mark.parametrize("cell", ["6_00", "６００"])
+def test_drop_file_speed_that_is_no_plain_number_is_refused(tmp_path, cell):
+    """The speeds are cells like the heights: a digit group or other digits are refused, not read as 600."""
+    with pytest.raises(MeasurementError, match=f"row 2 \\(line 3\\): non-numeric speed '{cell}' in column 'omega2_rpm'"):
+        calibration.read_drops(_drop_file(tmp_path, cell), lc_m=LC_M)
+
+
+def test_drop_file_heights_and_errors_take_the_plain_number_rule_too(tmp_path):
+    """h0, h and the error columns of a drop file are read as heights: '0.4_1' is refused by row and column."""
+    for header, row, column in [("h0_mm,h_mm", "0.4_1,0.5", "h0_mm"), ("h0_mm,h_mm,h_err_mm", "0.4,0.5,0_01", "h_err_mm")]:
+        with pytest.raises(MeasurementError, match=f"row 1 \\(line 2\\): non-numeric height '.*' in column '{column}'"):
+            calibration.read_drops(_write(tmp_path, f"{header}\n{row}\n"), lc_m=LC_M)
+
+
+def test_drop_ids_longer_than_the_limit_are_refused(tmp_path):
+    """A drop id is held as a fixed-width string per row (MAX_DROP_ID_CHARS): an id of the limit is read, a longer
+    one refused by row; an empty or missing id is the row's number."""
+    from rtgel.calibration.drops import MAX_DROP_ID_CHARS
+
+    ok = "x" * MAX_DROP_ID_CHARS
+    path = _write(tmp_path, f"h0_mm,h_mm,drop\n0.4,0.5,{ok}\n0.4,0.5,\n0.4,0.5\n")
+    assert calibration.read_drops(path, lc_m=LC_M).drop.tolist() == [ok, "row 2", "row 3"]
+    path = _write(tmp_path, f"h0_mm,h_mm,drop\n0.4,0.5,a\n0.4,0.5,{ok}y\n")
+    with pytest.raises(MeasurementError, match=f"row 2 \\(line 3\\): drop id of {MAX_DROP_ID_CHARS + 1} characters"):
+        calibration.read_drops(path, lc_m=LC_M)
+
+
+def test_drop_file_rows_are_limited_like_the_hair_files(tmp_path, monkeypatch):
+    """read_drops reads through rtgel.measurements.table, so MAX_ROWS (lowered to 3) bounds a drop file too."""
+    from rtgel import measurements
+
+    monkeypatch.setattr(measurements, "MAX_ROWS", 3)
+    path = _write(tmp_path, "h0_mm,h_mm\n" + "0.4,0.5\n" * 3)
+    assert calibration.read_drops(path, lc_m=LC_M).h.size == 3
+    path = _write(tmp_path, "h0_mm,h_mm\n" + "0.4,0.5\n" * 4)
+    with pytest.raises(MeasurementError, match="more than 3 data rows"):
+        calibration.read_drops(path, lc_m=LC_M)

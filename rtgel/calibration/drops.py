@@ -2,26 +2,28 @@
 
 One row per drop and speed step: the initial height h0 and the steady height h, in l_c (``h0_over_lc,
 h_over_lc``) or a length unit (``h0_mm,h_mm``, ``_um``, ``_m``); optional ``drop`` (an id shared by a drop's
-rows), ``omega2_rpm`` (the step's speed), ``h0_err_<unit>`` and ``h_err_<unit>`` (absolute sds). The cells
-are read by rtgel.measurements.read_heights, so a bad file stops with the same MeasurementError naming the
-file and row as the hair files (data/README.md).
+rows), ``omega2_rpm`` (the step's speed in rpm, within rtgel.ranges.SPEED), ``h0_err_<unit>`` and
+``h_err_<unit>`` (absolute sds). The cells are read by rtgel.measurements (height_reader, number_reader), so a
+bad file stops with the same MeasurementError naming the file and row as the hair files (data/README.md).
 """
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..measurements import MeasurementError, data_lines, read_heights
-from ..ranges import RELATIVE_ERROR
+from ..measurements import MeasurementError, height_reader, number_reader, read_columns, require_count, table
+from ..ranges import RELATIVE_ERROR, SPEED
 
 #: Relative measurement error of h0 and h when the file gives no error columns: a height read off a side
 #: photograph to about 1 pixel in 30-100 (drops of 0.3-1 mm at ~10 um/pixel) is 1-3% of the value.
 DEFAULT_REL_ERR = 0.03
 #: (initial height, stretched height) column pairs recognised, first match wins; units by name as read_heights.
 HEIGHT_PAIRS = [("h0_over_lc", "h_over_lc"), ("h0_mm", "h_mm"), ("h0_um", "h_um"), ("h0_m", "h_m")]
+#: Longest drop id (characters): the ids are held as a numpy string array, every row as wide as the longest
+#: id, so at MAX_ROWS rows 40 characters are 160 MB, and a megabyte-long id in one row would be 4 TB.
+MAX_DROP_ID_CHARS = 40
 
 
 @dataclass
@@ -39,16 +41,14 @@ class Drops:
     shortened_rows: list = field(default_factory=list)
 
 
-def _header_and_ids(path):
-    """The header cells, and the text of the optional `drop` column per data row (None without one)."""
-    rows = list(csv.reader(ln for _, ln in data_lines(path)))
-    if not rows:
-        raise MeasurementError(path, "empty file: no header and no heights")
-    header = [c.strip() for c in rows[0]]
-    if "drop" not in header:
-        return header, None
-    idx = header.index("drop")
-    return header, np.array([(r[idx].strip() if idx < len(r) else "") or f"row {k}" for k, r in enumerate(rows[1:], start=1)])
+def _drop_id(path, cell, k, line):
+    """The `drop` cell of a row as its id ("row <k>" when empty or missing), or a MeasurementError naming file
+    and row for one longer than MAX_DROP_ID_CHARS."""
+    text = cell or f"row {k}"
+    if len(text) > MAX_DROP_ID_CHARS:
+        raise MeasurementError(path, f"drop id of {len(text)} characters, more than the {MAX_DROP_ID_CHARS} an id may have",
+                               row=k, line=line)
+    return text
 
 
 def height_columns(path, header):
@@ -63,31 +63,51 @@ def height_columns(path, header):
 def _check_distinct_rows(path, ids, omega2):
     """A MeasurementError naming both rows where one drop is listed twice at the same speed step."""
     seen = {}
-    for k, key in enumerate(zip(ids, [None] * ids.size if omega2 is None else omega2), start=1):
+    # keys of Python strs and floats (tolist), smaller than numpy scalars: at MAX_ROWS rows 30 MB less
+    for k, key in enumerate(zip(ids.tolist(), [None] * ids.size if omega2 is None else omega2.tolist()), start=1):
         if key in seen:
             at = "" if key[1] is None else f" at omega2_rpm {key[1]:g}"
             raise MeasurementError(path, f"drop {str(key[0])!r}{at} is also in row {seen[key]}: one row per drop and speed step", row=k)
         seen[key] = k
 
 
+def _readers(path, header, lc_m):
+    """{name: (column, read)} for rtgel.measurements.read_columns: h0 and h, and of the optional columns
+    (h0_err, h_err, omega2, drop) those the header has; a MeasurementError naming the file for a missing
+    height column or a unit the column's name does not say."""
+    h0, h = height_columns(path, header)
+    readers = {"h0": height_reader(path, header, h0, lc_m=lc_m), "h": height_reader(path, header, h, lc_m=lc_m)}
+    for name in ("h0_err", "h_err"):
+        col = next((c for c in header if c.startswith(name + "_")), None)
+        if col:
+            readers[name] = height_reader(path, header, col, lc_m=lc_m)
+    if "omega2_rpm" in header:
+        # a speed in the range the command line's --omega2 takes (rtgel.ranges.SPEED), not a height
+        readers["omega2"] = number_reader(path, header, "omega2_rpm", "speed", SPEED)
+    if "drop" in header:
+        readers["drop"] = ("drop", lambda cell, k, line: _drop_id(path, cell, k, line))
+    return readers
+
+
 def read_drops(path, lc_m=None, rel_err=DEFAULT_REL_ERR) -> Drops:
-    """A drop file in l_c units (see the module docstring); without error columns, sd = rel_err x value.
+    """A drop file in l_c units (see the module docstring), read in one pass; without error columns, sd =
+    rel_err x value.
 
     lc_m: the capillary length, needed for heights in a length unit. Errors (missing column, non-numeric or
-    non-positive cell) are rtgel.measurements.MeasurementError naming the file and row.
+    non-positive cell, a speed out of range) are rtgel.measurements.MeasurementError naming the file and row.
     """
     problem = RELATIVE_ERROR.problem(rel_err)
     if problem is not None:
         raise MeasurementError(path, f"the relative error rel_err {problem}")
-    header, ids = _header_and_ids(path)
-    h0, h = (read_heights(path, column=c, lc_m=lc_m) for c in height_columns(path, header))
-    errs = []
-    for name, values in (("h0_err", h0), ("h_err", h)):
-        col = next((c for c in header if c.startswith(name + "_")), None)
-        errs.append(read_heights(path, column=col, lc_m=lc_m) if col else rel_err * values)
-    omega2 = read_heights(path, column="omega2_rpm", unit="lc") if "omega2_rpm" in header else None
-    ids = ids if ids is not None else np.array([f"row {k}" for k in range(1, h0.size + 1)])
+    header, rows = table(path)
+    readers = _readers(path, header, lc_m)
+    columns = dict(zip(readers, map(np.array, read_columns(path, header, rows, list(readers.values())))))
+    h0, h = columns["h0"], columns["h"]
+    require_count(path, header, h0.size)
+    h0_err, h_err = columns.get("h0_err", rel_err * h0), columns.get("h_err", rel_err * h)
+    omega2 = columns.get("omega2")
+    ids = columns["drop"] if "drop" in columns else np.array([f"row {k}" for k in range(1, h0.size + 1)])
     _check_distinct_rows(path, ids, omega2)
-    drops = Drops(str(path), ids, h0, h, errs[0], errs[1], omega2)
+    drops = Drops(str(path), ids, h0, h, h0_err, h_err, omega2)
     drops.shortened_rows = [int(k) + 1 for k in np.flatnonzero(h < h0)]
     return drops
