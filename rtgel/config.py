@@ -9,11 +9,13 @@ functions with the resolved config; everything here is plain Python, tested with
 from __future__ import annotations
 
 import copy
-import json
+import math
 import os
+from collections import Counter
 
-from .config_limits import MAX_HEIGHTS, MAX_LOAD_POINTS, WEDGE_SPEC_DEFAULTS, check_job_sizes, load_points
-from .config_values import bounded_words, check_sections_strictly, check_values, quoted
+from .config_limits import (BUBBLE_ELEMENTS, DEFAULT_CELL_RADIUS, MAX_HEIGHTS, MAX_LOAD_POINTS, STABILITY_LIMIT_H0,
+                            WEDGE_SPEC_DEFAULTS, check_job_sizes, fem_drops, foot_radius_bound, load_points)
+from .config_values import bounded_words, check_sections_strictly, check_values, listed, quoted
 from .memo import installation_id, read_memo, write_memo
 
 # The Snakefile imports this module at start-up, which must stay quick (docs/design.md#start-up): the
@@ -294,8 +296,8 @@ def check_config(cfg, colour_memo=None, schema_memo=None) -> None:
         _check_process_values(cfg)
         _check_experiments(cfg)
         _check_synthetic(cfg)
-        _check_measurements(cfg)
         _check_fit(cfg)
+        _check_measurements(cfg)
         _check_job_keys(cfg)
         _check_fem(cfg)
         _check_fem3d(cfg)
@@ -332,8 +334,10 @@ def _outside_results(key, path):
 
 
 def _check_process_values(cfg):
-    """The melts', cylinders' and experiments' values within the ranges the command line takes (rtgel.ranges):
-    they set l_c, g_eff and G of every fit, and an absurd one over- or underflows there."""
+    """The melts', cylinders', experiments' and the instability sweep's values within the ranges the command
+    line takes (rtgel.ranges), and the acceleration omega^2 R of every speed on its cylinder too: they set l_c,
+    g_eff and G of every fit (and the sweep's growth times, as l_c^4), and an absurd one over- or underflows
+    there. The sweep's viscosity and thickness have the schema's ranges."""
     from .ranges import DENSITY, RADIUS, SPEED, SURFACE_TENSION
 
     for name, melt in cfg["melts"].items():
@@ -346,6 +350,22 @@ def _check_process_values(cfg):
         for key in ("omega1_rpm", "omega2_rpm"):
             if exp.get(key) is not None:
                 SPEED.require(exp[key], f"config: experiments.{name}.{key}")
+        _acceleration(f"experiments.{name}.omega1_rpm", exp["omega1_rpm"], exp["R_m"], f"experiments.{name}.R_m")
+    for k, w in enumerate(cfg["instability"]["omega1_rpm_range"]):
+        SPEED.require(w, f"config: instability.omega1_rpm_range[{k}]")
+        for j, R in enumerate(cfg["cylinders_R_m"]):
+            _acceleration(f"instability.omega1_rpm_range[{k}]", w, R, f"cylinders_R_m[{j}]")
+
+
+def _acceleration(key, rpm, R, radius_key):
+    """The acceleration omega^2 R of a speed (rpm) on a cylinder within rtgel.ranges.ACCELERATION (ValueError
+    naming both keys): a speed of 1e-300 rpm is positive, but its l_c is no number."""
+    from .ranges import ACCELERATION
+
+    g = (2 * math.pi * rpm / 60) ** 2 * R
+    problem = ACCELERATION.problem(g, shown=f"{g:.3g}")
+    if problem is not None:
+        raise ValueError(f"config: {key} = {rpm} on {radius_key} = {R} m: its acceleration omega^2 R (m/s^2) {problem}")
 
 
 def _check_archive(cfg):
@@ -378,7 +398,7 @@ def _check_experiments(cfg):
     for name, exp in cfg["experiments"].items():
         if exp["melt"] not in cfg["melts"]:
             raise ValueError(
-                f"config: experiments.{name}.melt = {exp['melt']!r} is not one of melts: {sorted(cfg['melts'])}"
+                f"config: experiments.{name}.melt = {exp['melt']!r} is not one of melts: {listed(sorted(cfg['melts']))}"
             )
         if "omega2_rpm" in exp and exp["omega2_rpm"] <= exp["omega1_rpm"]:
             raise ValueError(
@@ -388,51 +408,80 @@ def _check_experiments(cfg):
 
 
 def _check_synthetic(cfg):
-    for name in cfg["synthetic"]["patterns"]:
+    """Every pattern has its experiment, a shear modulus in the command line's range (rtgel.ranges.MODULUS),
+    and the omega2 its alpha~ and G give (fit_experiment) is a speed-up within rtgel.ranges.SPEED: a G of
+    1e-300 Pa gave omega2 = omega1, one of 1e300 Pa 7.9e151 rpm."""
+    from .ranges import MODULUS, SPEED
+
+    for name, pattern in cfg["synthetic"]["patterns"].items():
         if name not in cfg["experiments"]:
             raise ValueError(f"config: synthetic.patterns.{name}: no experiment of that name in experiments")
-        fit_experiment(cfg, f"{SYNTHETIC_PREFIX}{name}")
+        MODULUS.require(pattern["G_Pa"], f"config: synthetic.patterns.{name}.G_Pa")
+        exp = fit_experiment(cfg, f"{SYNTHETIC_PREFIX}{name}")
+        w1, w2 = exp["omega1_rpm"], exp["omega2_rpm"]
+        problem = SPEED.problem(w2, shown=f"{w2:.4g}") or (None if w2 > w1 else f"must exceed omega1_rpm ({w1}), got {w2:.17g}")
+        if problem is not None:
+            raise ValueError(f"config: synthetic.patterns.{name}: the omega2_rpm its alpha_tilde and G_Pa give (Eq. 3) {problem}")
+
+
+def _repeated(names, key=None) -> list:
+    """The names that appear more than once (after `key`, e.g. str.casefold), sorted; linear in their number."""
+    keys = [n if key is None else key(n) for n in names]
+    counts = Counter(keys)
+    return sorted({n for n, k in zip(names, keys) if counts[k] > 1})
 
 
 def _check_measurements(cfg):
+    """Distinct names (not only in case: they name result files), none reserved, then each declared file
+    (_check_measurement), its errors named by the entry (config: measurements[<name>]: <file>: ...)."""
     names = [m["name"] for m in cfg["measurements"]]
-    dup = {n for n in names if names.count(n) > 1}
+    dup = _repeated(names)
     if dup:
-        raise ValueError(f"config: measurements: duplicate names {sorted(dup)}")
-    folded = [n.casefold() for n in names]  # results/fits/G_<name>.nc: one file on a case-insensitive disk
-    same = sorted(n for n, f in zip(names, folded) if folded.count(f) > 1)
+        raise ValueError(f"config: measurements: duplicate names {listed(dup)}")
+    same = _repeated(names, str.casefold)  # results/fits/G_<name>.nc: one file on a case-insensitive disk
     if same:
-        raise ValueError(f"config: measurements: names {same} differ only in case (their result files would collide)")
+        raise ValueError(f"config: measurements: names {listed(same)} differ only in case (their result files would collide)")
     if PAPER_INITIAL in names:
         raise ValueError(f"config: measurements: the name {PAPER_INITIAL!r} is reserved (an initial set of {PAPER_INITIAL!r} "
                          "means the paper's mu, sigma); rename the measurement")
     if not cfg["measurements"]:
         return
-    from .measurements import MIN_FIT_HEIGHTS, read_heights
-    from .params import Experiment
+    from .measurements import MeasurementError
 
     known = set(drop_sets(cfg)) | {PAPER_INITIAL}
     for k, m in enumerate(cfg["measurements"]):
         _outside_results(f"measurements[{k}].path", m["path"])
         where = f"config: measurements[{m['name']}]"
-        if m["experiment"] not in cfg["experiments"]:
-            raise ValueError(f"{where}: unknown experiment {m['experiment']!r}")
-        exp = experiment_params(cfg, m["experiment"])
-        if m["kind"] == STRETCHED_KIND:
-            _check_stretched(cfg, m, where, exp)
-            continue
-        if "rel_err" in m:
-            raise ValueError(f"{where}: rel_err is for kind {STRETCHED_KIND} only")
-        if m["kind"] == "hairs" and exp.get("omega2_rpm") is None:
-            raise ValueError(f"{where}: experiment {m['experiment']!r} has no omega2_rpm, needed for G")
-        if initial_set(cfg, m["name"]) not in known:
-            raise ValueError(f"{where}: initial {initial_set(cfg, m['name'])!r} is not a drop set ({sorted(known)})")
-        h = read_heights(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, min_count=MIN_FIT_HEIGHTS, **height_spec(cfg, m["name"]))
-        if h.size > MAX_HEIGHTS:
-            raise ValueError(f"{where}: {m['path']} holds {h.size} heights, more than the limit {MAX_HEIGHTS} "
-                             "(each fit evaluates every height per likelihood call)")
-        if m["kind"] == "drops" and cfg["fit"]["cut_at_stability_limit"]:
-            _check_below_cut(m["path"], h)
+        try:
+            _check_measurement(cfg, m, where, known)
+        except MeasurementError as exc:  # its message begins with the file (and row)
+            raise ValueError(f"{where}: {exc}") from None
+
+
+def _check_measurement(cfg, m, where, known):
+    """One declared measurement: its experiment, the keys of its kind, its own initial set (fit.initial, its
+    default, is checked by _check_fit) and its file, read once."""
+    from .measurements import MIN_FIT_HEIGHTS, read_heights
+    from .params import Experiment
+
+    if m["experiment"] not in cfg["experiments"]:
+        raise ValueError(f"{where}: unknown experiment {m['experiment']!r}")
+    exp = experiment_params(cfg, m["experiment"])
+    if m["kind"] == STRETCHED_KIND:
+        _check_stretched(cfg, m, where, exp)
+        return
+    if "rel_err" in m:
+        raise ValueError(f"{where}: rel_err is for kind {STRETCHED_KIND} only")
+    if m["kind"] == "hairs" and exp.get("omega2_rpm") is None:
+        raise ValueError(f"{where}: experiment {m['experiment']!r} has no omega2_rpm, needed for G")
+    if "initial" in m and m["initial"] not in known:
+        raise ValueError(f"{where}: initial {m['initial']!r} is not a drop set ({listed(sorted(known))})")
+    h = read_heights(m["path"], lc_m=Experiment.from_mapping(exp).lc_m, min_count=MIN_FIT_HEIGHTS, **height_spec(cfg, m["name"]))
+    if h.size > MAX_HEIGHTS:
+        raise ValueError(f"{where}: {m['path']} holds {h.size} heights, more than the limit {MAX_HEIGHTS} "
+                         "(each fit evaluates every height per likelihood call)")
+    if m["kind"] == "drops" and cfg["fit"]["cut_at_stability_limit"]:
+        _check_below_cut(m["path"], h)
 
 
 def _check_below_cut(path, h0):
@@ -461,15 +510,37 @@ def _check_stretched(cfg, m, where, exp):
         raise ValueError(f"{where}: {m['path']} has no omega2_rpm column and experiment {m['experiment']!r} no omega2_rpm")
     if drops.omega2_rpm is not None and (drops.omega2_rpm <= exp["omega1_rpm"]).any():
         row = int((drops.omega2_rpm <= exp["omega1_rpm"]).argmax()) + 1
-        raise ValueError(f"{m['path']}, row {row}: omega2_rpm must exceed the experiment's omega1_rpm ({exp['omega1_rpm']})")
+        raise ValueError(f"{where}: {m['path']}, row {row}: omega2_rpm must exceed the experiment's omega1_rpm ({exp['omega1_rpm']})")
 
 
 def _check_fit(cfg):
+    """fit.initial is a drop set (a measurement of kind drops, not of hairs); the FEM fits have FEM points to
+    fit: fit.beta_source fem some requested alpha in fit.fem_alpha_range, and (with fit.use_fem, which runs
+    the eq3_bias study) the study's alpha~ grid a start below the end of the FEM surface."""
+    fit = cfg["fit"]
     known = set(drop_sets(cfg)) | {PAPER_INITIAL}
-    if cfg["fit"]["initial"] not in known:
-        raise ValueError(f"config: fit.initial {cfg['fit']['initial']!r} is not a drop set ({sorted(known)})")
-    if cfg["fit"]["beta_source"] == "fem" and not cfg["fit"]["use_fem"]:
+    if fit["initial"] not in known:
+        raise ValueError(f"config: fit.initial {fit['initial']!r} is not a drop set ({listed(sorted(known))})")
+    if fit["beta_source"] == "fem" and not fit["use_fem"]:
         raise ValueError("config: fit.beta_source is fem but fit.use_fem is false")
+    fem, (low, high) = cfg["fem"], fit["fem_alpha_range"]
+    if fit["beta_source"] == "fem" and not _grid_meets(fem["alpha_step"], fem["alpha_max"], low, high):
+        # rtgel.stats.beta_from_curve fits the curves' points with 0 < alpha in the range
+        raise ValueError(f"config: fit.fem_alpha_range = [{low:g}, {high:g}] holds none of the FEM's requested alphas "
+                         f"0, {fem['alpha_step']:g}, ..., {fem['alpha_max']:g} above 0 (fem.alpha_step, fem.alpha_max): "
+                         "fit.beta_source fem would have no FEM point to fit beta to")
+    end = fem["alpha_max"] / STABILITY_LIMIT_H0
+    if fit["use_fem"] and fit["fem_extrapolate"] == "none" and not cfg["eq3_bias"]["alpha_tilde_min"] < end:
+        # the surface covers a drop x up to alpha = alpha~ x <= fem.alpha_max, and the study's drops reach the cut
+        raise ValueError(f"config: eq3_bias.alpha_tilde_min = {cfg['eq3_bias']['alpha_tilde_min']:g} is not below the FEM "
+                         f"surface's end, which is at most fem.alpha_max / {STABILITY_LIMIT_H0} = {end:.4g} (the largest drop "
+                         "of the study reaches the stability limit)")
+
+
+def _grid_meets(step, alpha_max, low, high) -> bool:
+    """Some alpha i * step (0 < i * step <= alpha_max, rtgel.fem.curves.alpha_grid) lies in [low, high]."""
+    first = max(1, math.ceil(low / step - 1e-9))
+    return first * step <= min(high, alpha_max) * (1 + 1e-12)
 
 
 def _check_job_keys(cfg):
@@ -483,11 +554,12 @@ def _check_job_keys(cfg):
         keys[key] = v
 
 
-def _check_fem(cfg):
+def _check_fem(cfg, drops=None):
     """The FEM's alpha grid exists and holds every alpha it is to save (rtgel.fem.curves drops any other);
-    the element-size floor is below its cap (else the cap alone sets the size); p3bubble_p2disc has
-    fem.mesh.order 3 (its only order); the elastic law has the
-    parameter it takes and no other (the schema bounds each parameter). The grid's size is checked in
+    the element-size floor is below its cap (else the cap alone sets the size); a bubble element has the
+    fem.mesh.order it is defined for (its only order); the cell is wider than the foot of every drop run
+    with it (`drops`; default every drop of the main section, config_limits.fem_drops); the elastic law has
+    the parameter it takes and no other (the schema bounds each parameter). The grid's size is checked in
     rtgel.config_limits."""
     fem = cfg["fem"]
     material_from_config(fem)
@@ -506,9 +578,15 @@ def _check_fem(cfg):
         raise ValueError(f"config: fem.mesh.base_zone_r = {mesh['base_zone_r']} asks for a base zone, so "
                          f"fem.mesh.base_zone_h (its element size, l_c) must be given and positive")
     element = fem.get("element", "taylor_hood")
-    if element == "p3bubble_p2disc" and mesh["order"] != 3:
-        raise ValueError(f"config: fem.mesh.order = {mesh['order']}: fem.element p3bubble_p2disc (P3 + quartic bubbles / "
-                         "discontinuous P2) is an order-3 element, so fem.mesh.order must be 3")
+    if element in BUBBLE_ELEMENTS and mesh["order"] != BUBBLE_ELEMENTS[element][0]:
+        k, bubble, pressure = BUBBLE_ELEMENTS[element]
+        raise ValueError(f"config: fem.mesh.order = {mesh['order']}: fem.element {element} (P{k} + bubbles of order {bubble} / "
+                         f"discontinuous P{pressure}) is an order-{k} element, so fem.mesh.order must be {k}")
+    radius = fem.get("cell_radius", DEFAULT_CELL_RADIUS)
+    for h0 in fem_drops(cfg) if drops is None else drops:
+        if not radius > foot_radius_bound(h0):
+            raise ValueError(f"config: fem.cell_radius = {radius} is not wider than the foot of the drop h0 = {h0:g} l_c "
+                             f"(at least {foot_radius_bound(h0):.4f} l_c, Eq. 5): its cell cannot be built")
 
 
 def _check_sensitivity(cfg, variants_memo=None):
@@ -519,23 +597,22 @@ def _check_sensitivity(cfg, variants_memo=None):
     (rtgel.config_values.check_sections_strictly)."""
     sens = cfg["sensitivity"]
     names = sensitivity_variants(cfg)
-    folded = [n.casefold() for n in names]
-    same = sorted({n for n, f in zip(names, folded) if folded.count(f) > 1})
+    same = _repeated(names, str.casefold)
     if same:
-        raise ValueError(f"config: sensitivity.variants: names {same} appear twice or differ only in case (they name result files)")
+        raise ValueError(f"config: sensitivity.variants: names {listed(same)} appear twice or differ only in case (they name result files)")
     taken = sorted({n for n in names if n.casefold() in RESERVED_ENTRIES})
     if taken:
-        raise ValueError(f"config: sensitivity.variants: names {taken} are taken by the error budget's own entries "
+        raise ValueError(f"config: sensitivity.variants: names {listed(taken)} are taken by the error budget's own entries "
                          f"{sorted(RESERVED_ENTRIES)} and the sensitivity figure's default curve: choose others")
     family = set(shape_keys(cfg["shapes"]))
     for k, h0 in enumerate(sens["h0_over_lc"]):
         if f"h{float(h0):g}" not in family:
             raise ValueError(f"config: sensitivity.h0_over_lc[{k}] = {h0} is not one of shapes.h0_over_lc "
-                             f"{cfg['shapes']['h0_over_lc']} (the stage reruns drops of the shape family)")
+                             f"{listed(cfg['shapes']['h0_over_lc'])} (the stage reruns drops of the shape family)")
     shown = cfg["plotting"].get("sensitivity", {}).get("h0_over_lc", 1.0)
     if f"h{float(shown):g}" not in set(sensitivity_keys(cfg)):
         raise ValueError(f"config: plotting.sensitivity.h0_over_lc = {shown} is not one of sensitivity.h0_over_lc "
-                         f"{sens['h0_over_lc']} (the figure draws a drop of the stage; default 1.0)")
+                         f"{listed(sens['h0_over_lc'])} (the figure draws a drop of the stage; default 1.0)")
     merged = [variant_fem(cfg, name) for name in names]
     # the keys each variant overrides, merged (the others passed with the whole config)
     check_sections_strictly([("fem", {key: fem[key] for key in sens["variants"][k]["fem"]}, ("sensitivity", "variants", k, "fem"))
@@ -543,15 +620,15 @@ def _check_sensitivity(cfg, variants_memo=None):
     for k, (name, fem) in enumerate(zip(names, merged)):
         try:
             check_job_sizes({**cfg, "fem": fem})
-            _check_fem({**cfg, "fem": fem})
-        except ValueError as exc:
+            _check_fem({**cfg, "fem": fem}, drops=sens["h0_over_lc"])
+        except (ValueError, ArithmeticError) as exc:  # an overflow too is named by its variant
             raise ValueError(f"config: sensitivity.variants[{k}] ({name}): {str(exc).removeprefix('config: ')}") from None
 
 
 def _experiment_of(cfg, key, name, need_omega2=False):
     """The experiment a figure names, checked: it exists and, for a stretching jump, has omega2_rpm."""
     if name not in cfg["experiments"]:
-        raise ValueError(f"config: {key} = {name!r} is not one of experiments: {sorted(cfg['experiments'])}")
+        raise ValueError(f"config: {key} = {name!r} is not one of experiments: {listed(sorted(cfg['experiments']))}")
     exp = cfg["experiments"][name]
     if need_omega2 and exp.get("omega2_rpm") is None:
         raise ValueError(f"config: {key} = {name!r}: that experiment has no omega2_rpm, the speed that stretches the drops")
@@ -571,7 +648,10 @@ def _check_data_file(key, path):
 
 
 def _check_figures(cfg):
-    """The experiments, hair sets and drops the figures name exist; the speed steps are speed-ups."""
+    """The experiments, hair sets and drops the figures name exist; the speed steps are speed-ups within
+    rtgel.ranges.SPEED, the stretching figure's G within rtgel.ranges.MODULUS."""
+    from .ranges import MODULUS, SPEED
+
     figs, hairs = cfg["figures"], hair_sets(cfg)
     _experiment_of(cfg, "figures.drop_to_hair.experiment", figs["drop_to_hair"]["experiment"], need_omega2=True)
     sources = {"figures.drop_to_hair.G_from": figs["drop_to_hair"]["G_from"]}
@@ -579,24 +659,27 @@ def _check_figures(cfg):
     sources.update({f"plotting.fem_vs_model.datasets[{k}]": name for k, name in enumerate(fem_vs_model_sets(cfg))})
     for key, name in sources.items():
         if name not in hairs:
-            raise ValueError(f"config: {key} = {name!r} is not a hair set: {hairs}")
+            raise ValueError(f"config: {key} = {name!r} is not a hair set: {listed(hairs)}")
     if cfg["fit"]["use_fem"] and not fem_vs_model_sets(cfg):
         raise ValueError("config: plotting.fem_vs_model.datasets is not set: list the hair sets the figure fem_vs_model "
-                         f"draws with fit.use_fem true, one panel each, from {hairs}")
+                         f"draws with fit.use_fem true, one panel each, from {listed(hairs)}")
     if figs["drop_to_hair"]["G_fit"] == "fem" and not cfg["fit"]["use_fem"]:
         raise ValueError("config: figures.drop_to_hair.G_fit is fem but fit.use_fem is false (no FEM fit of G)")
     st = figs["stretching"]
+    MODULUS.require(st["G_Pa"], "config: figures.stretching.G_Pa")
+    for k, w in enumerate(st["omega_steps_rpm"]):
+        SPEED.require(w, f"config: figures.stretching.omega_steps_rpm[{k}]")
     w1 = _experiment_of(cfg, "figures.stretching.experiment", st["experiment"])["omega1_rpm"]
     slow = [w for w in st["omega_steps_rpm"] if not w > w1]
     if slow:
-        raise ValueError(f"config: figures.stretching.omega_steps_rpm {slow} must exceed the experiment's omega1_rpm ({w1}): "
+        raise ValueError(f"config: figures.stretching.omega_steps_rpm {listed(slow)} must exceed the experiment's omega1_rpm ({w1}): "
                          "each step is a speed-up")
     for name in ("lambda_alpha", "stretching"):
         _check_data_file(f"figures.{name}.measured", figs[name]["measured"])
     shown = cfg["plotting"].get("stretching", {}).get("shown_h0_over_lc")
     if shown is not None and not any(abs(shown - h) <= 1e-9 * h for h in st["h0_over_lc"]):
         raise ValueError(f"config: plotting.stretching.shown_h0_over_lc = {shown} is not one of "
-                         f"figures.stretching.h0_over_lc {st['h0_over_lc']}")
+                         f"figures.stretching.h0_over_lc {listed(st['h0_over_lc'])}")
 
 
 def _check_fem3d(cfg):

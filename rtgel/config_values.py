@@ -32,6 +32,8 @@ import json
 import math
 import os
 import reprlib
+import stat
+import sys
 from functools import lru_cache
 from pathlib import Path
 
@@ -46,6 +48,11 @@ SCHEMA = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.
 MAX_CONFIG_VALUES = 100_000
 #: Most characters of a value quoted in a message.
 MAX_QUOTED = 200
+#: Most candidates a message lists (the names a cross-reference may take, the duplicates found).
+MAX_LISTED = 10
+#: Largest config file read (bytes): config.yaml is some 20 kB, so 16 MiB holds any config, and a data or
+#: sparse file named by mistake is refused before a parser holds it in memory.
+MAX_CONFIG_BYTES = 16 * 2**20
 
 
 def quoted(value) -> str:
@@ -54,6 +61,15 @@ def quoted(value) -> str:
     short.maxstring = short.maxother = MAX_QUOTED
     text = short.repr(value)
     return text if len(text) <= MAX_QUOTED else text[: MAX_QUOTED - 3] + "..."
+
+
+def listed(values, limit=MAX_LISTED) -> str:
+    """The first `limit` of `values` as a list, each quoted, and how many more: a message naming the
+    candidates of a cross-reference stays short however many there are (30000 melts gave 6 MB)."""
+    values = list(values)
+    shown = ", ".join(quoted(v) for v in values[:limit])
+    more = f", ... {len(values) - limit} more" if len(values) > limit else ""
+    return f"[{shown}{more}]"
 
 
 def check_config_size(cfg, limit=MAX_CONFIG_VALUES) -> None:
@@ -91,6 +107,10 @@ def check_finite(cfg, path=()) -> None:
             check_finite(v, path + (i,))
     elif isinstance(cfg, float) and not math.isfinite(cfg):
         raise ValueError(f"config: {key_path(path)} must be a finite number, got {cfg}")
+    elif isinstance(cfg, int) and not isinstance(cfg, bool) and abs(cfg) > sys.float_info.max:
+        # every check and job computes with floats, where this integer overflows
+        raise ValueError(f"config: {key_path(path)} must be a finite number, got an integer of about "
+                         f"{int(abs(cfg).bit_length() * math.log10(2)) + 1} digits, beyond the largest float {sys.float_info.max:.4g}")
 
 
 def _increasing(validator, value, instance, schema):
@@ -310,7 +330,13 @@ _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
 
 def read_config_file(path):
     """The content of a YAML config file, read with libyaml (where PyYAML has it); ValueError naming
-    file, line and key where it has a key twice in one mapping."""
+    file, line and key where it has a key twice in one mapping, and naming the file where it is no regular
+    file (a FIFO would block the reader, a device never end) or larger than MAX_CONFIG_BYTES."""
+    st = os.stat(path)
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"config: {path} is not a regular file")
+    if st.st_size > MAX_CONFIG_BYTES:
+        raise ValueError(f"config: {path} is {st.st_size} bytes, more than the {MAX_CONFIG_BYTES} a config file may have")
     with open(path, encoding="utf-8") as f:
         return yaml.load(f, Loader=_UniqueKeyLoader)  # noqa: S506 (a safe loader's subclass)
 

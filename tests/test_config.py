@@ -145,14 +145,14 @@ def test_fem_vs_model_draws_the_listed_hair_sets_and_a_declared_hair_file(tmp_pa
 
 
 def test_bad_measurement_file_is_named_with_its_row(tmp_path):
+    """The entry's key, then the file and its row."""
     from rtgel.config import check_config
-    from rtgel.measurements import MeasurementError
 
     cfg = _config()
     cfg["measurements"] = [_hairs(tmp_path, text="h_over_lc\n1.0\n-1\n")]
-    with pytest.raises(MeasurementError) as err:
+    with pytest.raises(ValueError) as err:
         check_config(cfg)
-    assert "mine.csv" in str(err.value) and "row 2" in str(err.value)
+    assert str(err.value).startswith("config: measurements[mine]: ") and "mine.csv, row 2" in str(err.value)
 
 
 def test_each_measurement_file_is_read_once(tmp_path, monkeypatch):

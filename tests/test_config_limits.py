@@ -10,7 +10,6 @@ they use against the library they stand for.
 
 import copy
 import json
-import math
 import os
 import subprocess
 import sys
@@ -25,7 +24,7 @@ from conftest import run_snakemake
 from test_bad_input_config import edited, refusal, start_up, tiny_config
 from rtgel import config_limits
 from rtgel.config import check_config
-from rtgel.config_values import MAX_QUOTED, apply_schema, check_values
+from rtgel.config_values import MAX_QUOTED, apply_schema, check_values, key_path
 
 
 def _get(cfg, path):
@@ -50,11 +49,11 @@ def _set(cfg, path, value):
     (lambda c: c["fem"]["mesh"].update(maxh_rel=1e-4, maxh_max=1e-4, maxh_min=1e-4), ["fem.mesh", "triangles", "30000"]),
     (lambda c: c["fem"].update(alpha_max=1e9, alpha_step=1.0, save_alpha=[]), ["fem.alpha_max", "fem.alpha_step", "1e+09"]),
     (lambda c: c["fem"].update(alpha_max=2e8, alpha_step=1.0, save_alpha=[]), ["fem.alpha_max", "2e+08"]),
-    (lambda c: c["plotting"].update(dpi=100000), ["plotting.dpi", "pixels"]),
+    (lambda c: c["plotting"].update(dpi=2400, column_width_in=20.0), ["plotting.dpi", "pixels"]),
     # the same principle over every size a config sets
     (lambda c: c["fem3d"].update(mesh={"h_drop_rel": 1e-3, "h_min": 1e-3, "h_max": 1e-3}), ["fem3d.mesh", "tetrahedra"]),
     (lambda c: c["fem3d"].update(alpha_max=1e6, alpha_step=1.0), ["fem3d.alpha_max", "fem3d.alpha_step"]),
-    (lambda c: c["fem"]["mesh"].update(root_zone_r=0.5, root_zone_z=0.5, refine_root_zone=1e-4, root_zone_hmin=0.0),
+    (lambda c: c["fem"]["mesh"].update(root_zone_r=0.5, root_zone_z=0.5, refine_root_zone=1e-3, root_zone_hmin=0.0),
      ["fem.mesh", "triangles"]),
     (lambda c: c["synthetic"]["initial"].update(n=10**9), ["synthetic.initial.n", "synthetic drops"]),
     (lambda c: c["synthetic"]["patterns"]["fig4b_vps8"].update(n=10**9), ["synthetic.patterns.fig4b_vps8.n"]),
@@ -157,21 +156,71 @@ def test_the_3d_estimate_is_within_a_factor_two_of_netgens_wedge():
 
 def test_the_dofs_per_triangle_are_the_elements_own():
     """Independent of the estimate: NGSolve's mixed spaces (rtgel.fem.neohooke.mixed_space) on the cells of
-    h0 = 0.5, 1 and 2 l_c have 0.95-1 times the dofs per triangle config_limits counts, for every element
-    the schema allows (the count may err high: it only sizes a memory request)."""
+    h0 = 0.5, 1 and 2 l_c have 0.95-1 times the dofs per triangle config_limits counts from the polynomial
+    orders, for every element the schema allows at every order it takes (Taylor-Hood 2 to 5: 5.2 to 35 per
+    triangle); the count may err high (it sizes a memory request and the dofs limit)."""
     from rtgel import pendant
     from rtgel.config_values import SCHEMA
     from rtgel.fem.cell import CELL_RADIUS, FILM_HEIGHT, MeshSpec, drop_cell
-    from rtgel.fem.neohooke import mixed_space
+    from rtgel.fem.neohooke import BUBBLE_ELEMENTS, mixed_space
 
-    elements = yaml.safe_load(SCHEMA.read_text())["properties"]["fem"]["properties"]["element"]["enum"]
-    assert sorted(elements) == sorted(config_limits.DOFS_PER_TRIANGLE)
+    schema = yaml.safe_load(SCHEMA.read_text())["properties"]["fem"]["properties"]
+    orders = range(schema["mesh"]["properties"]["order"]["minimum"], schema["mesh"]["properties"]["order"]["maximum"] + 1)
+    assert config_limits.BUBBLE_ELEMENTS == BUBBLE_ELEMENTS
+    assert sorted(schema["element"]["enum"]) == sorted(["taylor_hood", *BUBBLE_ELEMENTS])
     for h0 in (0.5, 1.0, 2.0):
-        for element, per_triangle in config_limits.DOFS_PER_TRIANGLE.items():
-            order = 3 if element == "p3bubble_p2disc" else 2
+        for order in orders:
             mesh = drop_cell(pendant.pendant_drop(h0, 101), FILM_HEIGHT, CELL_RADIUS, MeshSpec(order=order)).mesh
-            fes, _ = mixed_space(mesh, order, element, True)
-            assert 0.95 <= fes.ndof / mesh.ne / per_triangle <= 1.0, (h0, element, fes.ndof / mesh.ne)
+            for element in schema["element"]["enum"]:
+                if element in BUBBLE_ELEMENTS and BUBBLE_ELEMENTS[element][0] != order:
+                    continue
+                fes, _ = mixed_space(mesh, order, element, True)
+                ratio = fes.ndof / mesh.ne / config_limits.dofs_per_triangle(element, order)
+                assert 0.95 <= ratio <= 1.0, (h0, element, order, fes.ndof / mesh.ne)
+
+
+def test_the_dofs_per_tetrahedron_are_the_3d_checks_own():
+    """Independent of the estimate: the 3D check's Taylor-Hood space (rtgel.fem3d.model) on the default wedges
+    of h0 = 1 and 2 l_c has 0.95-1 times the dofs per tetrahedron config_limits counts, at every order the
+    schema takes (5.6 per tetrahedron at order 2, 43 at order 4)."""
+    import ngsolve as ng
+
+    from rtgel import pendant
+    from rtgel.config_values import SCHEMA
+    from rtgel.fem3d.wedge import WedgeSpec, build_wedge
+
+    order = yaml.safe_load(SCHEMA.read_text())["properties"]["fem3d"]["properties"]["mesh"]["properties"]["order"]
+    for h0 in (1.0, 2.0):
+        drop = pendant.pendant_drop(h0, 101)
+        mesh = build_wedge(drop.r, drop.z, spec=WedgeSpec()).mesh
+        for k in range(order["minimum"], order["maximum"] + 1):
+            ndof = (ng.VectorH1(mesh, order=k) * ng.H1(mesh, order=k - 1)).ndof
+            assert 0.95 <= ndof / mesh.ne / config_limits.dofs_per_tet(k) <= 1.0, (h0, k, ndof / mesh.ne)
+
+
+@pytest.mark.parametrize("edit, words", [
+    # Taylor-Hood of order 5 has 35 dofs per triangle, not the 5.3 of order 2
+    (lambda c: c["fem"].update(element="taylor_hood", mesh={**c["fem"]["mesh"], "order": 5, "maxh_rel": 0.015,
+                                                             "maxh_max": 0.025, "maxh_min": 0.025}),
+     ["fem.mesh.order", "dofs", "order 5", "600000"]),
+    # order 4 has 43 dofs per tetrahedron, 7.5 times order 2's
+    (lambda c: c["fem3d"]["mesh"].update(h_drop_rel=0.1, h_min=0.05, h_max=0.1, h_film=0.1, order=4),
+     ["fem3d.mesh", "dofs", "order 4"]),
+])
+def test_a_mesh_of_a_high_order_is_sized_by_its_dofs(edit, words):
+    """Before: the 2D estimate counted 5.3 dofs per triangle at any order, the 3D one tetrahedra alone: a
+    mesh that passes at order 2 is refused at the order that makes its job too large, by the order's key."""
+    cfg = tiny_config()
+    edit(cfg)
+    msg = refusal(cfg)
+    assert all(w in msg for w in words), msg
+    if "fem3d" not in msg:  # the same mesh at order 2 passes, and the memory request follows the order
+        low = tiny_config()
+        edit(low)
+        low["fem"]["mesh"]["order"] = 2
+        start_up(low)
+        high = {**low, "fem": {**low["fem"], "mesh": {**low["fem"]["mesh"], "order": 3}}}
+        assert config_limits.fem_job_mb(high) > config_limits.fem_job_mb(low)
 
 
 def _fem_job_requests(cfg, tmp_path, target="figures"):
@@ -622,3 +671,289 @@ def test_a_melt_property_out_of_any_real_process_is_refused_by_key(key, value):
     cfg["melts"]["VPS-8"][key] = value
     msg = refusal(cfg)
     assert f"melts.VPS-8.{key}" in msg, msg[:1000]
+
+
+# ------------------------------------------------------------------ a tester's defects of the start-up checks
+
+
+def _variant(fem):
+    """The tiny config with one sensitivity variant overriding `fem`."""
+    cfg = tiny_config()
+    cfg["sensitivity"]["variants"] = [{"name": "probe", "fem": fem}]
+    return cfg
+
+
+@pytest.mark.parametrize("order", [3, 4, 5])
+def test_a_bubble_element_of_another_order_is_refused_by_key(order):
+    """Before: p2bubble_p1disc at fem.mesh.order 3-5 passed, and every FEM job failed in mixed_space; each
+    bubble element (config_limits.BUBBLE_ELEMENTS, rtgel.fem.neohooke's) has one order, in fem and in every
+    sensitivity variant."""
+    cfg = tiny_config()
+    cfg["fem"].update(element="p2bubble_p1disc")
+    cfg["fem"]["mesh"]["order"] = order
+    msg = refusal(cfg)
+    assert "fem.mesh.order" in msg and "p2bubble_p1disc" in msg and "must be 2" in msg, msg
+    msg = refusal(_variant({"element": "p2bubble_p1disc", "mesh": {"order": order}}))
+    assert "sensitivity.variants[0] (probe)" in msg and "must be 2" in msg, msg
+    msg = refusal(_variant({"element": "p3bubble_p2disc", "mesh": {"order": 2 if order == 3 else order}}))
+    assert "sensitivity.variants[0] (probe)" in msg and "must be 3" in msg, msg
+
+
+def _no_crash(cfg):
+    """start_up(cfg) passes or refuses with a keyed message (no OverflowError, ZeroDivisionError, ...): the
+    message, or None."""
+    try:
+        start_up(cfg)
+    except ValueError as exc:
+        assert str(exc).startswith("config: ") and len(str(exc)) < 1000, str(exc)[:1000]
+        return str(exc)
+    return None
+
+
+@pytest.mark.parametrize("edit", [
+    lambda c: c["fem"]["mesh"].update(maxh_min=1.0e200, maxh_max=1.0e200),
+    lambda c: c["fem"]["mesh"].update(maxh_min=1.0e-300, maxh_max=1.0e-300, maxh_rel=1.0e-300),
+    lambda c: c["fem3d"]["mesh"].update(h_min=1e120, h_max=1e120),
+    lambda c: c["fem3d"]["mesh"].update(h_film=1e120),
+    lambda c: c["fem3d"]["mesh"].update(core_r=1e200),
+    lambda c: c["fem3d"]["mesh"].update(h_min=1e-300, h_max=1e-300, h_film=1e-300),
+    lambda c: c["fem"]["mesh"].update(base_zone_r=1e200, base_zone_h=1e-300),
+    lambda c: c["sensitivity"].update(variants=[{"name": "probe", "fem": {"mesh": {"maxh_min": 1e-300, "maxh_max": 1e-300}}}]),
+    lambda c: c["sensitivity"].update(variants=[{"name": "probe", "fem": {"mesh": {"maxh_min": 1e200, "maxh_max": 1e200}}}]),
+])
+def test_no_size_estimate_crashes_on_a_huge_or_tiny_number(edit):
+    """Before: maxh 1e200 and the wedge's h 1e120 ended in an OverflowError of the estimate (h**2, h**3) naming
+    no key. Every estimate guards its overflow: such a config passes or is refused by key."""
+    cfg = tiny_config()
+    edit(cfg)
+    _no_crash(cfg)
+
+
+@pytest.mark.parametrize("path", [
+    ("shapes", "n_profile_points"), ("eq3_bias", "n", 0), ("eq3_bias", "n_alpha_tilde"), ("fem", "adapt", "max_dofs"),
+    ("fem", "alpha_max"), ("synthetic", "initial", "n"),
+])
+def test_an_integer_beyond_the_floats_is_refused_by_key(path):
+    """Before: a 400-digit integer crashed the size checks (formatting it with :.3g); every check computes with
+    floats, so it is refused as no finite number, by key, in few words."""
+    msg = _no_crash(_set(tiny_config(), path, 10**400))
+    assert msg is not None and key_path(path) in msg and "finite" in msg and "401 digits" in msg, msg
+
+
+def test_an_integer_beyond_the_floats_in_a_variant_is_refused_by_key():
+    msg = _no_crash(_variant({"alpha_max": 10**400}))
+    assert msg is not None and "sensitivity.variants[0].fem.alpha_max" in msg, msg
+
+
+def test_the_size_messages_show_any_number():
+    assert config_limits.shown(10**400) == "1e+400" and config_limits.shown(2.5e7) == "2.5e+07"
+    assert config_limits.shown(-(10**400)) == "-1e+400"
+
+
+@pytest.mark.parametrize("radius", [3.0, 3.7])
+def test_a_cell_narrower_than_a_drops_foot_is_refused_by_key(radius):
+    """Before: fem.cell_radius inside the drops' feet passed and every FEM job failed in cell_geometry ('the
+    foot radius ... must lie inside the cell radius'); a variant's radius is checked against its drops
+    (sensitivity.h0_over_lc: 1 l_c, foot 3.707 l_c)."""
+    cfg = tiny_config()
+    cfg["fem"]["cell_radius"] = radius
+    msg = refusal(cfg)
+    assert "fem.cell_radius" in msg and "foot" in msg, msg
+    msg = refusal(_variant({"cell_radius": radius}))
+    assert "sensitivity.variants[0] (probe)" in msg and "fem.cell_radius" in msg, msg
+
+
+def test_a_cell_just_wider_than_the_feet_passes():
+    """The variant's drops only: h0 = 1 l_c has its foot at 3.7074 l_c, the family's 0.5 at 3.80."""
+    start_up(_variant({"cell_radius": 3.71}))
+
+
+def test_the_foot_radii_are_the_drops_and_their_bound_lies_below():
+    """config_limits.FOOT_RADII against rtgel.pendant (Eq. 5), rounded down to 1e-4, and foot_radius_bound
+    below every drop's foot between them, within 2e-3 (the curve is concave)."""
+    import numpy as np
+
+    from rtgel import pendant
+
+    for h0, r in config_limits.FOOT_RADII:
+        assert 0 <= pendant.pendant_drop(h0, 51).r[-1] - r < 1e-4, h0
+    for h0 in np.linspace(0.01, config_limits.STABILITY_LIMIT_H0, 60):
+        foot = pendant.pendant_drop(float(h0), 51).r[-1]
+        assert 0 <= foot - config_limits.foot_radius_bound(float(h0)) < 2e-3, h0
+
+
+@pytest.mark.parametrize("path", [
+    ("fem", "mesh", "refine_tip"), ("fem", "mesh", "refine_foot"), ("fem", "mesh", "refine_root"),
+    ("fem", "mesh", "refine_root_zone"), ("fem3d", "mesh", "h_core_rel"), ("fem3d", "mesh", "h_foot_rel"),
+])
+def test_every_mesh_refinement_has_a_floor(path):
+    """Before: fem.mesh.refine_tip 1e-12 passed and build_cell did not finish in 60 s; every relative element size
+    has the same floor, a thousandth of the drop's (1e-3 to 1e-5 mesh in 0.1 s)."""
+    msg = refusal(_set(tiny_config(), path, 1e-12))
+    assert key_path(path) in msg and "0.001" in msg, msg
+
+
+@pytest.mark.parametrize("edit, key", [
+    (lambda c: c["plotting"].update(column_width_in=0.001), "plotting.column_width_in"),
+    (lambda c: c["plotting"].update(dpi=100000, column_width_in=1.0), "plotting.dpi"),
+    (lambda c: c["plotting"].update(dpi=10**10), "plotting.dpi"),
+])
+def test_a_figure_size_that_means_nothing_is_refused_by_key(edit, key):
+    """Before: a width of 0.001 in ('cannot write empty image'), dpi 100000 at 0.01 in (a MemoryError drawing
+    the text) and dpi 1e10 passed: dpi in [50, 2400], a column 1 to 20 inches wide."""
+    cfg = tiny_config()
+    edit(cfg)
+    msg = refusal(cfg)
+    assert key in msg and "refused" in msg, msg
+
+
+@pytest.mark.parametrize("path, value, key", [
+    (("instability", "coating_thickness_m"), 1e200, "instability.coating_thickness_m"),
+    (("instability", "coating_thickness_m"), 1e-300, "instability.coating_thickness_m"),
+    (("instability", "viscosity_Pa_s"), 1e200, "instability.viscosity_Pa_s"),
+    (("instability", "viscosity_Pa_s"), 1e-300, "instability.viscosity_Pa_s"),
+    (("instability", "omega1_rpm_range"), [1e-300, 1e300], "instability.omega1_rpm_range[0]"),
+    (("instability", "omega1_rpm_range"), [100.0, 1e300], "instability.omega1_rpm_range[1]"),
+    (("experiments", "fig1_vps8", "omega1_rpm"), 1e-300, "experiments.fig1_vps8.omega1_rpm"),
+])
+def test_the_instability_sweep_s_values_have_physical_ranges(path, value, key):
+    """Before: a thickness or viscosity of 1e200 and speeds of 1e-300 to 1e300 rpm passed (OverflowError or inf
+    in the sweep); the speeds take rtgel.ranges.SPEED, and their acceleration on every cylinder
+    rtgel.ranges.ACCELERATION, as the experiments' do."""
+    msg = refusal(edited(path, value))
+    assert key in msg and ("refused" in msg or "must be" in msg), msg
+
+
+@pytest.mark.parametrize("path, value, key", [
+    (("synthetic", "patterns", "fig4b_vps8", "G_Pa"), 1e-300, "synthetic.patterns.fig4b_vps8.G_Pa"),
+    (("synthetic", "patterns", "fig4b_vps8", "G_Pa"), 1e300, "synthetic.patterns.fig4b_vps8.G_Pa"),
+    (("figures", "stretching", "G_Pa"), 1e-300, "figures.stretching.G_Pa"),
+    (("figures", "stretching", "omega_steps_rpm"), [1e300], "figures.stretching.omega_steps_rpm[0]"),
+])
+def test_shear_moduli_and_speeds_take_the_command_line_s_ranges(path, value, key):
+    """Before: G of 1e-300 Pa (omega2 below omega1) or 1e300 Pa (7.9e151 rpm) and a speed step of 1e300 rpm
+    passed; G takes rtgel.ranges.MODULUS, the range of the command line's --G, speeds rtgel.ranges.SPEED."""
+    msg = refusal(edited(path, value))
+    assert key in msg and "must be a number in" in msg, msg
+
+
+def test_a_pattern_s_derived_speed_is_a_speed_up_within_range():
+    """G and alpha~ in their ranges can still give an omega2 beyond any spin coater: refused by the pattern."""
+    cfg = tiny_config()
+    cfg["synthetic"]["patterns"]["fig4b_vps8"].update(G_Pa=1e12, alpha_tilde=50.0)
+    msg = refusal(cfg)
+    assert "synthetic.patterns.fig4b_vps8" in msg and "omega2_rpm" in msg and "[0, 1e+06]" in msg.replace("(0", "[0"), msg
+
+
+def test_the_config_s_modulus_is_the_command_line_s():
+    """rtgel.ranges.MODULUS refuses what the CLI's --G (rtgel.cli.options.modulus) refuses."""
+    import argparse
+
+    from rtgel.cli.options import modulus
+    from rtgel.ranges import MODULUS
+
+    for value in (1e-7, 1e-6, 1.0, 1e12, 1.1e12):
+        try:
+            modulus(str(value))
+            cli = True
+        except argparse.ArgumentTypeError:
+            cli = False
+        assert cli == (MODULUS.problem(value) is None), value
+
+
+def test_a_cross_reference_message_lists_a_bounded_number_of_candidates():
+    """Before: 30000 melts made the message of one unknown melt 6 MB; the candidates are cut to the first 10."""
+    cfg = tiny_config()
+    cfg["melts"].update({f"melt_{i:05d}_" + "x" * 50: {"gamma_N_per_m": 0.021, "rho_kg_per_m3": 1000.0} for i in range(3000)})
+    cfg["experiments"]["fig1_vps8"]["melt"] = "nope"
+    msg = refusal(cfg)
+    assert "experiments.fig1_vps8.melt" in msg and "... 2992 more" in msg and len(msg) < 2000, msg[:3000]
+
+
+@pytest.mark.parametrize("edit, key", [
+    (lambda c: c["fit"].update(beta_source="fem", fem_alpha_range=[50.0, 60.0]), "fit.fem_alpha_range"),
+    (lambda c: c["fit"].update(beta_source="fem", fem_alpha_range=[0.0, 0.0]), "fit.fem_alpha_range"),
+    (lambda c: c["eq3_bias"].update(alpha_tilde_min=49.0), "eq3_bias.alpha_tilde_min"),
+    (lambda c: c["eq3_bias"].update(alpha_tilde_min=2.0 / 2.1528), "eq3_bias.alpha_tilde_min"),
+])
+def test_a_fem_fit_without_fem_points_is_refused_by_key(edit, key):
+    """Before: fit_G failed after the FEM stage (too few converged FEM points) when fit.fem_alpha_range held
+    none of the FEM's alphas, and eq3_bias when its alpha~ grid began beyond the surface's end (at most
+    fem.alpha_max / 2.1528, here 2 / 2.1528)."""
+    cfg = tiny_config()
+    edit(cfg)
+    msg = refusal(cfg)
+    assert key in msg, msg
+
+
+def test_fem_fits_with_fem_points_pass():
+    """The range touching the grid at one alpha passes; without fit.use_fem, or with the surface extrapolated by
+    Eq. 3 (fit.fem_extrapolate eq3), the study's grid has no end to exceed."""
+    cfg = tiny_config()
+    cfg["fit"].update(beta_source="fem", fem_alpha_range=[2.0, 60.0])
+    start_up(cfg)
+    cfg = tiny_config()
+    cfg["fit"]["fem_extrapolate"] = "eq3"
+    cfg["eq3_bias"]["alpha_tilde_min"] = 49.0
+    start_up(cfg)
+
+
+def test_the_eq3_bias_study_s_time_grows_with_its_hairs():
+    """Before: n [1000000] with 100 x 100 patterns passed (about a month of CPU): the estimate counts each
+    pattern's hairs; the shipped study passes."""
+    from conftest import load_config
+
+    cfg = tiny_config()
+    cfg["eq3_bias"].update(n=[1_000_000], n_alpha_tilde=100, seeds=100)
+    msg = refusal(cfg)
+    assert "eq3_bias.n" in msg and "CPU" in msg, msg
+    config_limits.check_job_sizes(load_config())
+
+
+def test_a_missing_measurement_file_is_named_by_its_entry(tmp_path):
+    """Before: 'CSV file not found' named the file only; the message begins with the entry."""
+    cfg = tiny_config()
+    cfg["measurements"] = [_hairs(tmp_path / "nowhere.csv")]
+    msg = refusal(cfg)
+    assert msg.startswith("config: measurements[mine]: ") and "nowhere.csv" in msg, msg
+
+
+def test_fit_initial_naming_a_hair_set_is_blamed_on_fit_initial(tmp_path):
+    """Before: fit.initial = a hairs measurement was blamed on that measurement's initial set."""
+    path = tmp_path / "h.csv"
+    path.write_text("h_over_lc\n" + "".join(f"{1.0 + 0.05 * i}\n" for i in range(40)))
+    cfg = tiny_config()
+    cfg["measurements"] = [_hairs(path)]
+    cfg["fit"]["initial"] = "mine"
+    msg = refusal(cfg)
+    assert msg.startswith("config: fit.initial 'mine' is not a drop set"), msg
+
+
+@pytest.mark.parametrize("edit, key", [
+    (lambda c: c["sensitivity"].update(variants=[{"name": f"v{i}", "fem": {"film_height": 0.05 + i * 1e-4}} for i in range(3000)]),
+     "sensitivity.variants"),
+    (lambda c: c["experiments"].update({f"e{i}": dict(c["experiments"]["fig1_vps8"]) for i in range(6000)}), "experiments"),
+    (lambda c: c.update(measurements=[_hairs("h.csv", f"m{i}") for i in range(6000)]), "measurements"),
+])
+def test_the_number_of_entries_is_limited_and_checked_in_linear_time(edit, key):
+    """Before: 3000 sensitivity variants took a 222 s dry run, 12000 experiments and patterns 187 s, and the
+    name checks were quadratic: refused by key (config_limits.MAX_VARIANTS, MAX_ENTRIES) within seconds."""
+    import time
+
+    cfg = tiny_config()
+    edit(cfg)
+    start = time.process_time()
+    msg = refusal(cfg)
+    assert key in msg and "limit" in msg and time.process_time() - start < 10, msg
+
+
+def test_the_name_checks_are_linear():
+    """100000 names, one pair differing in case, found at once."""
+    import time
+
+    from rtgel.config import _repeated
+
+    names = [f"n{i}" for i in range(100_000)] + ["N5"]
+    start = time.process_time()
+    assert _repeated(names, str.casefold) == ["N5", "n5"] and _repeated(names) == []
+    assert time.process_time() - start < 1

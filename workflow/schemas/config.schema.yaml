@@ -21,6 +21,10 @@ $defs:
     pattern: "^[A-Za-z0-9][A-Za-z0-9_-]{0,63}$"
     description: "a name that becomes a file name: ASCII letters, digits, _ and -, starting with a letter or digit, at most 64 characters"
   fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "a number in (0, 1)"}
+  # A local element size relative to the drop's (fem.mesh.refine_*, fem3d.mesh.h_*_rel): at most the drop's
+  # size, at least a thousandth of it (netgen's grading reaches that in a few rings of elements; at 1e-12 the
+  # mesh generator does not finish).
+  refinement: {type: number, minimum: 1.0e-3, maximum: 1, description: "an element size relative to the drop's, in [0.001, 1]"}
   # An elastic law (rtgel.fem.material): fem.material, and fem3d.material of the 3D check.
   material:
     type: object
@@ -69,13 +73,14 @@ properties:
     additionalProperties: false
     required: [viscosity_Pa_s, coating_thickness_m, omega1_rpm_range, n_omega1]
     properties:
-      viscosity_Pa_s: {$ref: "#/$defs/positive"}
-      coating_thickness_m: {$ref: "#/$defs/positive"}
+      viscosity_Pa_s: {type: number, minimum: 1.0e-4, maximum: 1.0e+12, description: "melt viscosity (Pa s), in [1e-4, 1e12]: from a thin oil below water's to a gel near its gel point"}
+      coating_thickness_m: {type: number, minimum: 1.0e-9, maximum: 0.1, description: "coating thickness (m), in [1e-9, 0.1]: from a molecular layer to 10 cm"}
       omega1_rpm_range:
         type: array
         minItems: 2
         maxItems: 2
         increasing: true
+        description: "Omega1 range (rpm) of the sweep, each in rtgel.ranges.SPEED with an acceleration in rtgel.ranges.ACCELERATION on every cylinder (checked in rtgel.config)"
         items: {$ref: "#/$defs/positive"}
       n_omega1: {type: integer, minimum: 2}
 
@@ -215,13 +220,13 @@ properties:
           maxh_max: {$ref: "#/$defs/positive"}
           maxh_min: {$ref: "#/$defs/positive"}
           film_layers: {type: integer, minimum: 1}
-          refine_foot: {type: number, exclusiveMinimum: 0, maximum: 1}
-          refine_tip: {type: number, exclusiveMinimum: 0, maximum: 1}
-          refine_root: {type: number, exclusiveMinimum: 0, maximum: 1}
+          refine_foot: {$ref: "#/$defs/refinement"}
+          refine_tip: {$ref: "#/$defs/refinement"}
+          refine_root: {$ref: "#/$defs/refinement"}
           order: {type: integer, minimum: 2, maximum: 5}
           root_zone_r: {type: number, minimum: 0}
           root_zone_z: {type: number, minimum: 0}
-          refine_root_zone: {type: number, exclusiveMinimum: 0, maximum: 1}
+          refine_root_zone: {$ref: "#/$defs/refinement"}
           root_zone_hmin: {type: number, minimum: 0}
           base_zone_r: {type: number, minimum: 0, description: "base zone's radius (l_c): the film and the drop's base under the hair get elements of base_zone_h; 0 switches it off"}
           base_zone_z: {type: number, minimum: 0, description: "base zone's top above the film's surface (l_c)"}
@@ -342,10 +347,10 @@ properties:
           h_drop_rel: {$ref: "#/$defs/positive"}
           h_min: {$ref: "#/$defs/positive"}
           h_max: {$ref: "#/$defs/positive"}
-          h_core_rel: {type: number, exclusiveMinimum: 0, maximum: 1}
+          h_core_rel: {$ref: "#/$defs/refinement"}
           core_r: {type: number, minimum: 0}
           core_z: {type: number, minimum: 0}
-          h_foot_rel: {type: number, exclusiveMinimum: 0, maximum: 1}
+          h_foot_rel: {$ref: "#/$defs/refinement"}
           h_film: {$ref: "#/$defs/positive"}
           order: {type: integer, minimum: 2, maximum: 4}
       threads: {type: integer, minimum: 1}
@@ -392,8 +397,8 @@ properties:
     additionalProperties: false
     required: [dpi, column_width_in, colormap]
     properties:
-      dpi: {type: integer, minimum: 50}
-      column_width_in: {$ref: "#/$defs/positive"}
+      dpi: {type: integer, minimum: 50, maximum: 2400, description: "dots per inch, in [50, 2400]: from a screen's to a fine print's (matplotlib draws text at it)"}
+      column_width_in: {type: number, minimum: 1, maximum: 20, description: "a journal column's width (inches), in [1, 20]"}
       colormap: {type: string}
       hairs:
         type: object
