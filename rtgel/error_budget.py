@@ -30,6 +30,7 @@ import numpy as np
 
 from .estimates import withhold
 from .fits import fit_pattern, no_result_reason, select_beta
+from .ranges import level_percent
 
 #: The beta sources an entry can refit Eq. 3 with (fit.beta_source; 'value' has no alternative of its own).
 BETA_SOURCES = ("shapes", "fem")
@@ -123,7 +124,7 @@ class PatternBudget:
         key = "fem" if "fem" in self.reference.fits and not self._G(self.reference, "fem")[3] else "eq3"
         G, low, high, reason = self._G(self.reference, key)
         points = self._points(self.reference) if key == "fem" else POINTS_NOT_APPLICABLE
-        level = f"{100 * self.reference.level:g}%"
+        level = level_percent(self.reference.level)
         label = "FEM surface" if key == "fem" else "Eq. 3"
         if reason:
             return Entry(self.name, "statistical", "statistical", G, G, np.nan, np.nan, points, f"no result: {reason}")

@@ -22,6 +22,7 @@ import dataclasses
 import numpy as np
 
 from . import stats
+from .ranges import level_text
 
 #: Most of the heights a robust fit may put in the contamination (posterior > 0.5): its weight w is at most
 #: stats.CONTAMINATION_CAP = 0.2, so a fit that calls over half the pattern contamination explains nothing of it.
@@ -97,7 +98,7 @@ def _bound_problem(pf, key):
     high_end = f.ci_high >= hi * (1 - AT_BOUND_RTOL) or getattr(f, "ci_high_at_bound", False)
     if low_end or high_end:
         which = " and ".join(w for w, at in ((f"the lower search bound {lo:.4g}", low_end), (f"{high_name} {hi:.4g}", high_end)) if at)
-        return (f"the {pf.level:g} interval of alpha~ reaches {which}: {_heights(pf, key)} do not pin alpha~ down "
+        return (f"the {level_text(pf.level)} interval of alpha~ reaches {which}: {_heights(pf, key)} do not pin alpha~ down "
                 "(more hairs, or hairs clearly longer than the drops, are needed)")
     if cliff := _cliff(pf, key):
         model = "the FEM surface" if key == "fem" else "the stretch model"

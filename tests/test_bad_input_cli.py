@@ -160,7 +160,7 @@ def test_the_principle_covers_the_options_of_the_issue():
     ("melts: [\n", "is not readable YAML"),
     ("fit: {}\n", "has no melts section"),
     ("melts:\n  PDMS: {gamma_N_per_m: 0.02}\n", "melts.PDMS has no rho_kg_per_m3"),
-    ("melts:\n  PDMS: {gamma_N_per_m: .nan, rho_kg_per_m3: 1030}\n", "gamma_N_per_m must be positive and finite"),
+    ("melts:\n  PDMS: {gamma_N_per_m: .nan, rho_kg_per_m3: 1030}\n", "melts.PDMS.gamma_N_per_m must be a finite number, got nan"),
 ])
 def test_predict_melt_from_a_bad_config_is_named(tmp_path, text, words, capsys):
     """Before: a YAML traceback, or a KeyError traceback for a melt without its density."""
@@ -299,3 +299,140 @@ def test_compare_refuses_a_relative_tolerance_that_passes_anything(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "rtgel", "compare", str(tmp_path), str(tmp_path), "--rtol", "1e308"],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "--rtol" in proc.stderr and "[0, 1)" in proc.stderr, proc.stderr
+
+
+# ------------------------------------------------------------------ the second sweep's cases
+
+FEM = str(ROOT / "tests" / "data" / "calibration" / "lambda_alpha_default.nc")
+
+
+@pytest.mark.parametrize("model", ["exact", "robust"])
+@pytest.mark.parametrize("heights", [["1.0", "1.0"], ["1.0", "1.0000001", "1.0"], ["1.0"] * 10])
+def test_drops_that_do_not_spread_are_refused_by_both_models(tmp_path, model, heights, capsys):
+    """Property: a log-normal has no maximum-likelihood sigma for drops of one height (sd of log h0 -> 0).
+    Before, --model exact printed mu 4.8e23 +- nan, a G of 4.5e-7 Pa, or an OverflowError traceback."""
+    drops = tmp_path / "drops.csv"
+    drops.write_text("h0_over_lc\n" + "\n".join(heights) + "\n")
+    assert exit_code(["fit-hairs", EXAMPLE, "--omega2", "1000", "--drops", str(drops), "--model", model]) == 2
+    out = capsys.readouterr()
+    assert out.out == "" and f"--drops {drops}" in out.err and "do not spread" in out.err
+
+
+def test_drops_above_the_cut_are_named_by_option_file_and_row(capsys):
+    """The hair file given as drops: its four heights above the stability limit are named by row and value."""
+    assert exit_code(["fit-hairs", EXAMPLE, "--omega2", "1000", "--drops", EXAMPLE]) == 2
+    err = capsys.readouterr().err
+    assert f"--drops {EXAMPLE}: 4 drop heights exceed the cut 2.1528 l_c" in err and "rows 2 (2.488), 11 (2.398)" in err
+
+
+def _dataset_of_another_kind(tmp_path):
+    """A valid NetCDF file without the variables of a FEM family or of the shapes (as a fit's dataset is)."""
+    import xarray as xr
+
+    path = tmp_path / "other.nc"
+    xr.Dataset({"x": ("n", [1.0, 2.0])}).to_netcdf(path)
+    return str(path)
+
+
+@pytest.mark.parametrize("argv", [
+    ["fit-drops", DROPS, "--rho", "1030", "--fem", "{other}"],
+    ["predict", "--G", "100", "--omega2", "1000", "--fem", "{other}", "--model", "fem"],
+    ["fit-drops", DROPS, "--rho", "1030", "--model", "eq3", "--shapes", "{other}"],
+])
+def test_a_dataset_of_another_kind_is_named(tmp_path, argv, capsys):
+    """Before: a KeyError traceback ("No variable named 'stretch'"); now exit 2 naming the file and what it lacks."""
+    other = _dataset_of_another_kind(tmp_path)
+    assert exit_code([a.format(other=other) for a in argv]) == 2
+    out = capsys.readouterr()
+    assert out.out == "" and f"{other}: no '" in out.err and "Traceback" not in out.err
+
+
+def test_a_shapes_file_given_is_never_passed_over(tmp_path, capsys):
+    """--shapes naming no file: before, the FEM dataset's beta was taken silently (exit 0); now exit 2 naming --shapes."""
+    assert exit_code(["fit-drops", DROPS, "--rho", "1030", "--model", "eq3", "--shapes", str(tmp_path / "none.nc"), "--fem", FEM]) == 2
+    assert "--shapes " in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("value, words", [
+    ("1.0e7", "rho_kg_per_m3 must be a number in [1, 100000], got 10000000.0"),
+    ("1.0e-3", "rho_kg_per_m3 must be a number in [1, 100000], got 0.001"),
+    ("true", "rho_kg_per_m3 must be a number, got True"),
+    ("[1, 2]", "rho_kg_per_m3 must be a number, got [1, 2]"),
+    ("abc", "rho_kg_per_m3 must be a number, got 'abc'"),
+])
+def test_a_melt_of_the_config_is_checked_like_the_options(tmp_path, value, words, capsys):
+    """A melt's density from --config takes the range --rho takes (rtgel.ranges.DENSITY), by its key; before,
+    1e7 and true were used (l_c from rho = 1), a list gave a TypeError traceback."""
+    config = tmp_path / "config.yaml"
+    config.write_text(f"melts:\n  m: {{rho_kg_per_m3: {value}, gamma_N_per_m: 0.02}}\n")
+    assert exit_code(["predict", "--G", "100", "--omega2", "1000", "--melt", "m", "--config", str(config)]) == 2
+    err = capsys.readouterr().err
+    assert f"--melt m: {config}'s melts.m.{words}" in err
+
+
+def test_a_config_file_is_not_read_beyond_its_size_limit(tmp_path, capsys):
+    """A sparse file one byte over MAX_CONFIG_BYTES is refused by its size before it is read (before, a 5 GB
+    sparse file was read whole: 10.6 GB of memory). No disk is used: the file is sparse."""
+    from rtgel.config_values import MAX_CONFIG_BYTES
+
+    config = tmp_path / "sparse.yaml"
+    with open(config, "wb") as f:
+        f.truncate(MAX_CONFIG_BYTES + 1)
+    assert exit_code(["predict", "--G", "100", "--omega2", "1000", "--melt", "m", "--config", str(config)]) == 2
+    assert f"is {MAX_CONFIG_BYTES + 1} bytes, more than the {MAX_CONFIG_BYTES}" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["predict", "--G", "100", "--omega2", "1000", "--melt", "PDMS", "--rho", "2000"], "pass --melt or --rho/--gamma, not both"),
+    (["predict", "--G", "100", "--omega2", "1000", "--melt", "PDMS", "--gamma", "0.05"], "pass --melt or --rho/--gamma, not both"),
+    (["predict", "--G", "100", "--target-alpha-tilde", "2", "--omega2", "1000", "--model", "eq3"], "pass --omega2 or a target"),
+    (["fit-hairs", EXAMPLE, "--lc-mm", "0.42", "--gamma", "5", "--omega2", "1000"], "pass --lc-mm or --gamma, not both"),
+    (["fit-drops", DROPS, "--lc-mm", "0.42", "--gamma", "5", "--fem", FEM], "pass --lc-mm or --gamma, not both"),
+])
+def test_options_that_would_be_dropped_are_refused(argv, words, capsys):
+    """Of two options that set the same value one was silently ignored (the PDMS result whatever --rho, the
+    target's Omega2 whatever --omega2, l_c whatever --gamma); now the pair is refused by name."""
+    cwd = os.getcwd()
+    os.chdir(ROOT)  # --melt reads ./config.yaml
+    try:
+        assert exit_code(argv) == 2
+    finally:
+        os.chdir(cwd)
+    assert words in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["predict", "--G", "1e12", "--target-alpha-tilde", "1000", "--model", "eq3"], "needs Omega2 = 1.788e+09 rpm"),
+    (["predict", "--G", "1e-6", "--omega2", "1000"], "alpha~ = rho g_eff l_c / G = 2.629e+08"),
+    (["predict", "--G", "40", "--target-median-h-mm", "1e4", "--model", "eq3"], "reach alpha~ <= 1000 (median 127.7 mm there): the largest alpha~ of a design"),
+])
+def test_a_design_beyond_any_process_is_refused(argv, words, capsys):
+    """A design is made only within the ranges its options take: before, Omega2 = 1.8e9 rpm (the option takes
+    at most 1e6), hairs of 1.5e8 mm at alpha~ = 2.6e8, and an Eq. 3 target blamed 'the FEM's continuation'."""
+    assert exit_code(argv) == 2
+    out = capsys.readouterr()
+    assert out.out == "" and words in out.err
+
+
+def test_a_level_is_never_rounded_in_the_output(capsys):
+    """0.9999999 was printed as '100% interval' (six digits), 0.999999999 as 'the 1 interval'."""
+    assert exit_code(["fit-drops", DROPS, "--rho", "1030", "--fem", FEM, "--level", "0.9999999"]) == 0
+    assert "99.99999% interval" in capsys.readouterr().out
+    assert exit_code(["fit-hairs", EXAMPLE, "--omega2", "1000", "--level", "0.999999999"]) == 2
+    assert "the 0.999999999 interval of alpha~" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("text", ["6_00", "1e3_0", "１０００", "١٠٠٠", "0x10", "1,5"])
+def test_a_number_option_is_a_plain_decimal_number(text, capsys):
+    """float() reads '6_00' as 600 and fullwidth or Arabic-Indic digits as digits: an option takes what a CSV
+    cell takes (rtgel.ranges.spelled_as_number), so --omega2 6_00 is refused, not run at 600 rpm."""
+    assert exit_code(["fit-hairs", EXAMPLE, "--omega2", text]) == 2
+    assert f"argument --omega2: not a plain decimal number: {text!r}" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("text, value", [("1000", 1000.0), (" 1e3 ", 1000.0), ("+1000.", 1000.0), ("1.0E+03", 1000.0)])
+def test_plain_spellings_of_a_number_option_are_read(text, value):
+    """The usual spellings of a float (signs, a trailing point, an exponent in either case, spaces) still parse."""
+    from rtgel.cli.options import speed
+
+    assert speed(text) == value  # exact: parsing a decimal string is correctly rounded, on any processor

@@ -12,6 +12,7 @@ import numpy as np
 from scipy import optimize
 
 from .. import instability, model, params, stats
+from ..ranges import ACCELERATION, ALPHA_TILDE, SPEED
 from .surface import Eq3Surface
 
 
@@ -69,6 +70,10 @@ def predict(G_Pa, experiment: params.Experiment, fem=None, beta=model.PAPER_BETA
     if out["eq3"] is None or not all(np.isfinite(v) for v in (lc, a_t, out["g_eff_m_per_s2"], out["wavelength_mm"])):
         raise ValueError(f"no finite hair heights at alpha~ = {a_t:.4g} (G {G_Pa:g} Pa, g_eff {experiment.g_eff_m_per_s2:g} m/s^2, "
                          f"l_c {lc:g} m): the process or the drops' log-normal is out of any real range")
+    if ALPHA_TILDE.problem(a_t) is not None:
+        raise ValueError(f"alpha~ = rho g_eff l_c / G = {a_t:.4g} (G {G_Pa:g} Pa, g_eff {experiment.g_eff_m_per_s2:.4g} m/s^2, l_c "
+                         f"{lc * 1e3:.4g} mm) is outside {ALPHA_TILDE.interval()}, the alpha~ of a design: no stretch model holds "
+                         "there (the paper's hairs tear off near alpha = 20)")
     out.update(out["eq3"], heights_model="eq3")
     if fem is not None:
         out["fem_max_alpha_tilde"] = fem.max_alpha_tilde(cut)
@@ -88,11 +93,12 @@ def _alpha_tilde_for_median(surface, lc_m, median_h_mm, reach, mu, sigma, cut):
     y = median_h_mm * 1e-3 / lc_m
     if y <= x_med:
         raise ValueError(f"a median hair of {median_h_mm:g} mm is not above the median drop ({x_med * lc_m * 1e3:.4g} mm): no speed-up gives it")
-    top = reach if np.isfinite(reach) else 1e3
+    top = min(reach, ALPHA_TILDE.high)
     y_top = float(surface.forward(np.array([x_med]), top)[0])
     if not y <= y_top:
+        why = "the FEM's continuation stops beyond it" if reach < ALPHA_TILDE.high else "the largest alpha~ of a design"
         raise ValueError(f"a median hair of {median_h_mm:g} mm needs more than the {surface.name} model's reach alpha~ <= {top:.4g} "
-                         f"(median {y_top * lc_m * 1e3:.4g} mm there): the FEM's continuation stops beyond it")
+                         f"(median {y_top * lc_m * 1e3:.4g} mm there): {why}")
     return optimize.brentq(lambda at: float(surface.forward(np.array([x_med]), at)[0]) - y, 0.0, top, xtol=1e-12)
 
 
@@ -110,5 +116,11 @@ def omega2_for_target(G_Pa, experiment: params.Experiment, surface, alpha_tilde=
     if alpha_tilde > reach:
         raise ValueError(surface.beyond_reach(alpha_tilde, cut))
     e = experiment
-    omega2 = params.omega2_for_alpha_tilde(e.gamma_N_per_m, e.rho_kg_per_m3, e.R_m, e.omega1_rpm, G_Pa, alpha_tilde)
-    return float(omega2), float(alpha_tilde)
+    with np.errstate(over="ignore"):  # an overflow is refused below, as any speed out of range
+        omega2 = float(params.omega2_for_alpha_tilde(e.gamma_N_per_m, e.rho_kg_per_m3, e.R_m, e.omega1_rpm, G_Pa, alpha_tilde))
+        g_eff = float(params.acceleration_jump(e.R_m, e.omega1_rpm, omega2))
+    if SPEED.problem(omega2) is not None or ACCELERATION.problem(g_eff) is not None:
+        raise ValueError(f"alpha~ = {alpha_tilde:.4g} at G {G_Pa:g} Pa needs Omega2 = {omega2:.4g} rpm (g_eff {g_eff:.4g} m/s^2), outside "
+                         f"the speeds {SPEED.interval()} rpm and accelerations {ACCELERATION.interval()} m/s^2 that --omega2 and --g-eff "
+                         "accept: no spin coater reaches it")
+    return omega2, float(alpha_tilde)

@@ -24,7 +24,7 @@ from scipy import optimize
 from scipy import stats as sps
 
 from .. import model
-from ..ranges import LEVEL
+from ..ranges import LEVEL, level_text
 from .drops import Drops
 
 #: |standardised residual| above which a row is named as an outlier.
@@ -278,10 +278,10 @@ def _require_bounded(drops, surface, level, lg_lo, at_reach, lg_hi):
     """ValueError naming the file when the interval of G reaches a search bound: the drops did not bound G there,
     the bound did (an interval end that is a bound is no likelihood crossing, and a G beside it no estimate)."""
     if not math.isfinite(lg_hi):
-        raise ValueError(f"{drops.path}: the {level:g} interval of G has no upper end (G >= {math.exp(lg_lo):.4g} Pa only): "
+        raise ValueError(f"{drops.path}: the {level_text(level)} interval of G has no upper end (G >= {math.exp(lg_lo):.4g} Pa only): "
                          "the drops' stretches lie within their errors of no stretch at all, so any stiffer gel explains them "
                          "as well; smaller errors (h_err columns, --rel-err) or faster speed steps are needed")
     if at_reach:
-        raise ValueError(f"{drops.path}: the {level:g} interval of G reaches the {surface.name} model's stable reach "
+        raise ValueError(f"{drops.path}: the {level_text(level)} interval of G reaches the {surface.name} model's stable reach "
                          f"(G = {math.exp(lg_lo):.4g} Pa, the softest gel that keeps every used drop within the converged FEM "
                          "points): the drops do not bound G from below; slower speed steps, or an FEM family computed further, are needed")

@@ -151,6 +151,10 @@ class Eq3Surface:
     def from_file(cls, path):
         """beta(h0/l_c) of a dataset with a beta variable: the shapes (results/shapes/shapes.nc) or the FEM family."""
         ds = read_dataset(path)
+        missing = [name for name in ("h0_over_lc", "beta") if name not in ds.variables]
+        if missing:
+            raise ValueError(f"{path}: no {' and no '.join(map(repr, missing))}, so no beta(h0/l_c): give the shapes "
+                             "(results/shapes/shapes.nc) or the FEM family's dataset")
         return cls(ds["h0_over_lc"].values, ds["beta"].values)
 
     @classmethod

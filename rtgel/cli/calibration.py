@@ -21,10 +21,12 @@ import numpy as np
 import yaml
 
 from .. import calibration, model, params, stats
+from ..config_values import check_config_size, read_config_file
 from ..measurements import require_regular_file
-from .fit import DEFAULTS, check_process
+from ..ranges import DENSITY, SURFACE_TENSION, level_percent
+from .fit import DEFAULTS, GAMMA_HELP, capillary_length_m, check_process
 from .options import (acceleration, beta_exponent, alpha_tilde, capillary_length_mm, cut, density, height_mm, level, log_median, log_sd,
-                      modulus, named_by, number, radius, relative_error, speed, surface_tension)
+                      modulus, named_by, radius, relative_error, speed, surface_tension)
 
 DEFAULT_FEM = "results/fem/lambda_alpha.nc"
 DEFAULT_SHAPES = "results/shapes/shapes.nc"
@@ -36,10 +38,11 @@ def register(subparsers):
     _register_predict(subparsers)
 
 
-def _process_options(p, omega2_help):
+def _process_options(p, omega2_help, rho_default=DEFAULTS["rho"]):
     g = p.add_argument_group("process (SI, rpm)")
-    g.add_argument("--rho", type=density, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
-    g.add_argument("--gamma", type=surface_tension, default=DEFAULTS["gamma"], help="surface tension (N/m)")
+    rho_help = "melt density (kg/m^3)" if rho_default is not None else f"melt density (kg/m^3; default {DEFAULTS['rho']:g}, the paper's VPS-8)"
+    g.add_argument("--rho", type=density, default=rho_default, help=rho_help)
+    g.add_argument("--gamma", type=surface_tension, default=None, help=GAMMA_HELP)
     g.add_argument("--R", type=radius, default=DEFAULTS["R"], help="cylinder radius (m)")
     g.add_argument("--omega1", type=speed, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
     g.add_argument("--omega2", type=speed, default=None, help=omega2_help)
@@ -70,7 +73,8 @@ def _register_predict(subparsers):
     p.add_argument("--G", type=modulus, required=True, help="shear modulus of the gelled melt (Pa)")
     p.add_argument("--melt", default=None, help="melt of config.yaml's melts (sets --rho, --gamma); default the paper's VPS-8")
     p.add_argument("--config", default="config.yaml", help="config file whose melts --melt names")
-    _process_options(p, "speed of the stretching step (rpm); or give a target")
+    # --rho has no default here: given beside --melt it would be dropped unseen (_melt refuses the pair)
+    _process_options(p, "speed of the stretching step (rpm); or give a target", rho_default=None)
     t = p.add_mutually_exclusive_group()
     t.add_argument("--target-alpha-tilde", type=alpha_tilde, default=None, help="find the Omega2 giving this alpha~")
     t.add_argument("--target-median-h-mm", type=height_mm, default=None, help="find the Omega2 giving this median hair height (mm)")
@@ -103,9 +107,14 @@ def _require_regular(path, option, what):
 
 
 def _surface(args):
+    """The model's surface: the FEM family's, or Eq. 3 with beta(h0/l_c) of --shapes (which must then be
+    readable: never passed over for another file), else of the first of the default shapes and the FEM datasets found."""
     if args.model == "fem":
         return _fem_surface(args.fem)
-    for candidate in (args.shapes, DEFAULT_SHAPES, args.fem, DEFAULT_FEM):
+    if args.shapes is not None:
+        _require_regular(args.shapes, "--shapes", "shapes dataset")
+        return calibration.Eq3Surface.from_file(args.shapes)
+    for candidate in (DEFAULT_SHAPES, args.fem, DEFAULT_FEM):
         if candidate and Path(candidate).is_file():
             return calibration.Eq3Surface.from_file(candidate)
     raise ValueError(f"--model eq3 needs beta(h0/l_c) of the shapes: none at {DEFAULT_SHAPES}; make it with "
@@ -126,7 +135,7 @@ def _g_eff(args, drops):
 
 
 def fit_drops(args) -> dict:
-    lc = args.lc_mm * 1e-3 if args.lc_mm is not None else float(params.capillary_length(args.gamma, args.rho, args.R, args.omega1))
+    lc = capillary_length_m(args)
     drops = calibration.read_drops(args.file, lc_m=lc, rel_err=args.rel_err)
     with np.errstate(over="ignore"):  # an overflow is refused by name in check_process
         g_eff = _g_eff(args, drops)
@@ -136,7 +145,7 @@ def fit_drops(args) -> dict:
 
 
 def _fit_table(r) -> str:
-    pct = f"{100 * r['level']:g}%"
+    pct = level_percent(r['level'])
     lines = [f"{r['file']}: {r['n_used']} of {r['n_rows']} rows used ({r['n_drops_used']} drops), model {r['model']}, l_c = {r['lc_mm']:.4g} mm",
              f"G = {r['G_Pa']:.4g} Pa, {pct} interval [{r['G_low_Pa']:.4g}, {r['G_high_Pa']:.4g}] Pa (profile likelihood, errors in h0 and h)",
              f"chi2 = {r['chi2']:.4g} on {r['dof']} degrees of freedom"]
@@ -179,27 +188,35 @@ def run_fit_drops(args) -> int:
 
 
 def _melt(args):
-    """(rho, gamma): --rho/--gamma as given, or the properties of --melt in the config's melts."""
+    """(rho, gamma): --rho/--gamma (the paper's VPS-8 where not given), or the properties of --melt in the
+    config's melts, checked against the ranges --rho and --gamma take; --melt beside --rho or --gamma is
+    refused, since one of them would be dropped."""
     if args.melt is None:
-        return args.rho, args.gamma
+        return (DEFAULTS["rho"] if args.rho is None else args.rho), (DEFAULTS["gamma"] if args.gamma is None else args.gamma)
+    if args.rho is not None or args.gamma is not None:
+        raise ValueError(f"pass --melt or --rho/--gamma, not both: --melt {args.melt} sets the density and the surface tension")
     path = Path(args.config)
     if not path.exists():
         raise ValueError(f"--melt {args.melt} needs the config's melts: no {path} (pass --config or --rho/--gamma)")
     _require_regular(path, "--config", "config file")
     try:
-        cfg = yaml.safe_load(path.read_text(encoding="utf-8"))
+        cfg = read_config_file(path)  # libyaml, at most MAX_CONFIG_BYTES, a key written twice refused
+        check_config_size(cfg)  # a YAML alias bomb
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise ValueError(f"--melt {args.melt}: {path} is not readable YAML ({str(exc).splitlines()[0]})") from None
+    except ValueError as exc:
+        raise ValueError(f"--config {exc}") from None
     melts = cfg.get("melts") if isinstance(cfg, dict) else None
     if not isinstance(melts, dict):
         raise ValueError(f"--melt {args.melt}: {path} has no melts section")
     if args.melt not in melts:
-        raise ValueError(f"unknown melt {args.melt!r}: {path} has {sorted(melts)}")
+        raise ValueError(f"unknown melt {args.melt!r}: {path} has {sorted(map(str, melts))}")
     melt = melts[args.melt]
     missing = [k for k in ("rho_kg_per_m3", "gamma_N_per_m") if not isinstance(melt, dict) or k not in melt]
     if missing:
         raise ValueError(f"--melt {args.melt}: {path}'s melts.{args.melt} has no {' or '.join(missing)}")
-    return melt["rho_kg_per_m3"], melt["gamma_N_per_m"]
+    key = f"--melt {args.melt}: {path}'s melts.{args.melt}"
+    return DENSITY.require(melt["rho_kg_per_m3"], f"{key}.rho_kg_per_m3"), SURFACE_TENSION.require(melt["gamma_N_per_m"], f"{key}.gamma_N_per_m")
 
 
 def predict(args) -> dict:
@@ -211,6 +228,8 @@ def predict(args) -> dict:
     dist = dict(mu=args.mu, sigma=args.sigma, cut=args.cut)
     omega2, target = args.omega2, None
     if args.target_alpha_tilde is not None or args.target_median_h_mm is not None:
+        if args.omega2 is not None:
+            raise ValueError("pass --omega2 or a target (--target-alpha-tilde, --target-median-h-mm), not both: the target sets Omega2")
         surface = fem if (fem is not None and args.model != "eq3") else calibration.Eq3Surface.constant(args.beta, args.cut)
         omega2, a_t = calibration.omega2_for_target(args.G, base, surface, args.target_alpha_tilde, args.target_median_h_mm, **dist)
         target = {"model": surface.name, "alpha_tilde": a_t, "median_h_mm": args.target_median_h_mm}

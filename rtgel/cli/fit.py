@@ -27,11 +27,14 @@ from .. import model, params, stats
 from ..estimates import outlier_text, outliers, require_estimate
 from ..fits import HULL_NOTE, MODELS, PatternFit, fit_pattern, one_sided_note
 from ..measurements import MIN_FIT_HEIGHTS, read_heights
+from ..ranges import level_percent
 from .options import (acceleration, beta_exponent, capillary_length_mm, cut, density, level, log_median, log_sd, named_by, number, radius, speed,
                       surface_tension)
 
 # Paper defaults: VPS-8 on the R = 63.6 mm cylinder at Omega1 = 400 rpm (Materials and Methods, Fig. 4).
 DEFAULTS = {"rho": 1070.0, "gamma": 0.021, "R": 0.0636, "omega1": 400.0}
+#: --gamma enters l_c only, so it has no default in argparse: given beside --lc-mm it would be dropped unseen
+GAMMA_HELP = f"surface tension (N/m; default {DEFAULTS['gamma']:g}, the paper's VPS-8)"
 
 
 def register(subparsers):
@@ -46,7 +49,7 @@ def register(subparsers):
     p.add_argument("--unit", default=None, help="unit of --column: lc, m, mm, um")
     g = p.add_argument_group("process (SI, rpm)")
     g.add_argument("--rho", type=density, default=DEFAULTS["rho"], help="melt density (kg/m^3)")
-    g.add_argument("--gamma", type=surface_tension, default=DEFAULTS["gamma"], help="surface tension (N/m)")
+    g.add_argument("--gamma", type=surface_tension, default=None, help=GAMMA_HELP)
     g.add_argument("--R", type=radius, default=DEFAULTS["R"], help="cylinder radius (m)")
     g.add_argument("--omega1", type=speed, default=DEFAULTS["omega1"], help="speed of the instability step (rpm)")
     g.add_argument("--omega2", type=speed, default=None, help="speed of the stretching step (rpm); needed for G")
@@ -73,9 +76,20 @@ def register(subparsers):
     p.set_defaults(func=run)
 
 
+def capillary_length_m(args) -> float:
+    """l_c (m) from --lc-mm, or from --gamma (the paper's by default), --rho, --R and --omega1; --gamma beside
+    --lc-mm is refused, since it would change nothing (--rho stays: G = rho g_eff l_c / alpha~ takes it)."""
+    if args.lc_mm is not None:
+        if args.gamma is not None:
+            raise ValueError("pass --lc-mm or --gamma, not both: --gamma only sets the capillary length that --lc-mm gives")
+        return args.lc_mm * 1e-3
+    gamma = DEFAULTS["gamma"] if args.gamma is None else args.gamma
+    return float(params.capillary_length(gamma, args.rho, args.R, args.omega1))
+
+
 def _process(args):
     """(l_c in m or None, g_eff in m/s^2 or None); the options are finite and positive (rtgel.cli.options)."""
-    lc = args.lc_mm * 1e-3 if args.lc_mm is not None else float(params.capillary_length(args.gamma, args.rho, args.R, args.omega1))
+    lc = capillary_length_m(args)
     if args.g_eff is not None and args.omega2 is not None:
         raise ValueError("pass --g-eff or --omega2, not both: each sets the acceleration jump")
     if args.omega2 is not None and not args.omega2 > args.omega1:
@@ -102,6 +116,16 @@ def check_process(args, lc, g):
     return lc, g
 
 
+def _fittable_drops(path, drops, cut):
+    """The drops of --drops if a log-normal can be fitted to them (none above the cut, spread in height),
+    else a ValueError naming the option and the file: both models fit mu, sigma to them."""
+    try:
+        stats.require_spread(np.log(stats.check_drops(drops, cut)))
+    except ValueError as exc:
+        raise ValueError(f"--drops {path}: {exc}") from None
+    return drops
+
+
 def fit_hairs(args) -> PatternFit:
     """The pattern of args.file fitted as the options say (joint with --drops, else mu, sigma fixed); a
     ValueError naming the file when the fit gives no usable alpha~ (rtgel.estimates)."""
@@ -114,6 +138,7 @@ def fit_hairs(args) -> PatternFit:
             raise ValueError("pass either --drops (mu, sigma fitted jointly) or --mu/--sigma (held fixed), not both")
         with named_by("--drops"):  # named by its option: the positional file is the hairs
             drops = read_heights(args.drops, column=args.drops_column, unit=args.drops_unit, lc_m=lc, min_count=MIN_FIT_HEIGHTS)
+        drops = _fittable_drops(args.drops, drops, cut)
         pf = fit_pattern(y, args.beta, lc, g, args.rho, drops=drops, cut=cut, level=args.level, **model)
     else:
         mu = stats.PAPER_MU if args.mu is None else args.mu
@@ -170,7 +195,7 @@ def _summary(args, pf: PatternFit) -> dict:
 
 def _table(r, fit) -> str:
     """The --json numbers as a text table, with the one-sided wording of the fit."""
-    pct = f"{100 * r['level']:g}%"
+    pct = level_percent(r['level'])
     one_sided = r["interval_one_sided"]
     a_note = " (low end: support edge)" if r["ci_low_at_support_edge"] else ""
     if one_sided:

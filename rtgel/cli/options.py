@@ -19,7 +19,8 @@ import contextlib
 import os
 from pathlib import Path
 
-from ..ranges import BETA, DENSITY, LEVEL, RADIUS, RELATIVE_ERROR, RELATIVE_TOLERANCE, SPEED, SURFACE_TENSION, Range
+from ..ranges import (ACCELERATION, ALPHA_TILDE, BETA, DENSITY, LEVEL, MODULUS, RADIUS, RELATIVE_ERROR, RELATIVE_TOLERANCE, SPEED, SURFACE_TENSION,
+                      Range, spelled_as_number)
 
 
 def range_type(allowed: Range):
@@ -27,10 +28,9 @@ def range_type(allowed: Range):
     the words the library uses for the same value."""
 
     def parse(text):
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        if not spelled_as_number(text.strip()):  # float() would read '6_00' as 600, '１２' as 12
+            raise argparse.ArgumentTypeError(f"not a plain decimal number: {text!r} (digits 0-9, a point, an exponent)")
+        v = float(text)
         problem = allowed.problem(v, shown=text)
         if problem is not None:
             raise argparse.ArgumentTypeError(problem)
@@ -59,17 +59,17 @@ relative_tolerance = range_type(RELATIVE_TOLERANCE)
 #: capillary length (mm)
 capillary_length_mm = number(1e-4, 1e4, low_open=False)
 #: acceleration jump (m/s^2)
-acceleration = number(1e-6, 1e9, low_open=False)
+acceleration = range_type(ACCELERATION)
 #: shear modulus (Pa): from the softest gel to steel
-modulus = number(1e-6, 1e12, low_open=False)
+modulus = range_type(MODULUS)
 #: mu of the log-normal of h0/l_c: the median drop between e^-5 and e^5 l_c
 log_median = number(-5.0, 5.0, low_open=False)
 #: sigma of the log-normal of log(h0/l_c)
 log_sd = number(1e-3, 5.0, low_open=False)
 #: the cut h0/l_c of the log-normal (the stability limit is 2.1528)
 cut = number(0.1, 10.0, low_open=False)
-#: alpha~ = rho g_eff l_c / G of a design target (the fits search 1e-3 to 60)
-alpha_tilde = number(1e-3, 1e3, low_open=False)
+#: alpha~ = rho g_eff l_c / G of a design target
+alpha_tilde = range_type(ALPHA_TILDE)
 #: a hair height (mm)
 height_mm = number(1e-6, 1e4, low_open=False)
 

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..ranges import level_text
 from . import style
 from .common import FigureData
 
@@ -66,7 +67,7 @@ def plot(data: FigureData, plotting: dict):
     for tol, shade in zip(sorted(drawn["tolerances"], reverse=True), ("0.93", "0.85")):
         top.axhspan(1 - tol, 1 + tol, color=shade, lw=0, zorder=0, label=rf"$\pm{tol:.0%}$".replace("%", r"\%"))
     top.axhline(1.0, color="k", lw=0.5)
-    bottom.axhline(drawn["level"], color="k", lw=0.5, label=f"nominal {drawn['level']:g}")
+    bottom.axhline(drawn["level"], color="k", lw=0.5, label=f"nominal {level_text(drawn['level'])}")
     for key, (label, colour) in FITS.items():
         for n, ls in zip(pd.unique(t.n_hairs), LINESTYLES):
             d = t[(t.fit == key) & (t.n_hairs == n)]

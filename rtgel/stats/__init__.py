@@ -34,7 +34,7 @@ from .robust_fits import (
     profile_loglike,
     wilks_threshold,
 )
-from .lognormal import DEFAULT_CUT, PAPER_MU, PAPER_SIGMA, LogNormalFit, TruncatedLogNormal, fit_initial
+from .lognormal import DEFAULT_CUT, PAPER_MU, PAPER_SIGMA, LogNormalFit, TruncatedLogNormal, check_drops, fit_initial, require_spread
 from .transforms import Eq3Transform, SurfaceTransform, fem_stretch_table
 
 __all__ = [
@@ -56,6 +56,7 @@ __all__ = [
     "SurfaceTransform",
     "TruncatedLogNormal",
     "beta_from_curve",
+    "check_drops",
     "contamination_posterior",
     "default_contamination_range",
     "edge_bias",
@@ -72,6 +73,7 @@ __all__ = [
     "lr_threshold",
     "profile_loglike",
     "reference_h0",
+    "require_spread",
     "shear_modulus",
     "shear_modulus_interval",
     "wilks_threshold",

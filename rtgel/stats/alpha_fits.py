@@ -25,6 +25,7 @@ from .lognormal import (
     check_drops,
     check_heights,
     loglike_from_objective,
+    require_spread,
     sample_loglike,
     truncated_normal_ml,
 )
@@ -185,7 +186,7 @@ class JointLikelihood:
     def __init__(self, y, drops, transform, cut=DEFAULT_CUT, mu0=None, sigma0=None):
         self.y = check_heights(y, "hair heights")
         self.transform, self.cut = transform, cut
-        self._log_drops = np.log(check_drops(drops, cut))
+        self._log_drops = require_spread(np.log(check_drops(drops, cut)))
         lx0 = self._log_drops
         self.n_drops = lx0.size
         self._d1, self._d2 = float(lx0.sum()), float(np.dot(lx0, lx0))

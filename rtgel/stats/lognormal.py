@@ -92,9 +92,11 @@ def check_heights(x, name="heights"):
 def check_drops(x, cut):
     """Drop heights h0/l_c checked like any heights, and none above the cut (those drip)."""
     x = check_heights(x, "drop heights")
-    above = beyond_cut(x, cut)
-    if np.any(above):
-        raise ValueError(f"{int(np.sum(above))} drop heights exceed the cut {cut} (drops above the stability limit drip)")
+    above = np.flatnonzero(beyond_cut(x, cut))
+    if above.size:
+        rows = ", ".join(f"{k + 1} ({x[k]:.4g})" for k in above[:5]) + (", ..." if above.size > 5 else "")
+        raise ValueError(f"{above.size} drop heights exceed the cut {cut:.5g} l_c (drops above the stability limit drip): "
+                         f"rows {rows}")
     return x
 
 
@@ -164,6 +166,16 @@ class LogNormalFit:
 MIN_LOG_SPREAD = 1e-6
 
 
+def require_spread(log_x):
+    """`log_x` (the logs of drop heights) if their sd exceeds MIN_LOG_SPREAD, else a ValueError: as sigma -> 0
+    there is no log-normal to fit, and no standard errors (every fit that takes mu, sigma from drops)."""
+    spread = float(np.std(log_x))
+    if not spread > MIN_LOG_SPREAD:
+        raise ValueError(f"the {np.size(log_x)} drop heights do not spread (sd of log h0 = {spread:.3g}): a log-normal "
+                         "needs drops of different heights")
+    return log_x
+
+
 def fit_initial(x, cut=DEFAULT_CUT) -> LogNormalFit:
     """Maximum-likelihood LN(mu, sigma) of drop heights x = h0/l_c, honouring the cut at the stability limit.
 
@@ -172,11 +184,9 @@ def fit_initial(x, cut=DEFAULT_CUT) -> LogNormalFit:
     starting from the uncut estimates (which the missing tail biases low).
     """
     x = check_drops(x, cut)
-    lx = np.log(x)
+    lx = require_spread(np.log(x))
     n = x.size
     mu0, s0 = float(lx.mean()), float(lx.std())
-    if not s0 > MIN_LOG_SPREAD:  # sigma -> 0: no log-normal, and no standard errors
-        raise ValueError(f"the {n} drop heights do not spread (sd of log h0 = {s0:.3g}): a log-normal needs drops of different heights")
 
     def nll(p):
         # -log-likelihood in (mu, log sigma) without the terms free of them

@@ -267,6 +267,10 @@ def fem_stretch_table(ds):
     before validity tracking has no ``valid``, and then every converged point enters), each curve
     up to its first point that is not.
     """
+    missing = [name for name in ("stretch", "status") if name not in ds.variables]
+    if missing:  # another dataset of the workflow (the shapes, a fit) given in its place
+        raise ValueError(f"no {' and no '.join(map(repr, missing))} over (h0_over_lc, alpha): not a FEM family dataset "
+                         "(results/fem/lambda_alpha.nc)")
     lam = np.array(ds["stretch"].transpose("h0_over_lc", "alpha").values, dtype=float)
     usable = ds["status"].transpose("h0_over_lc", "alpha").values == STATUS_CONVERGED
     if "valid" in ds:
