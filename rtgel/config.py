@@ -14,7 +14,7 @@ import os
 from collections import Counter
 
 from .config_limits import (BUBBLE_ELEMENTS, DEFAULT_CELL_RADIUS, MAX_HEIGHTS, MAX_LOAD_POINTS, STABILITY_LIMIT_H0,
-                            WEDGE_SPEC_DEFAULTS, check_job_sizes, fem_drops, foot_radius_bound, load_points)
+                            WEDGE_SPEC_DEFAULTS, check_job_sizes, fem_drops, foot_radius_bound, load_points, shown)
 from .config_values import bounded_words, check_sections_strictly, check_values, listed, quoted
 from .memo import installation_id, read_memo, write_memo
 
@@ -582,11 +582,28 @@ def _check_fem(cfg, drops=None):
         k, bubble, pressure = BUBBLE_ELEMENTS[element]
         raise ValueError(f"config: fem.mesh.order = {mesh['order']}: fem.element {element} (P{k} + bubbles of order {bubble} / "
                          f"discontinuous P{pressure}) is an order-{k} element, so fem.mesh.order must be {k}")
+    _check_thresholds(fem)
     radius = fem.get("cell_radius", DEFAULT_CELL_RADIUS)
     for h0 in fem_drops(cfg) if drops is None else drops:
         if not radius > foot_radius_bound(h0):
             raise ValueError(f"config: fem.cell_radius = {radius} is not wider than the foot of the drop h0 = {h0:g} l_c "
                              f"(at least {foot_radius_bound(h0):.4f} l_c, Eq. 5): its cell cannot be built")
+
+
+def _check_thresholds(fem):
+    """The refinement's thresholds inside the validity band (docs/physics.md#adaptive-refinement): an element
+    is refined where its sampled det F leaves [1/j_threshold, j_threshold], so at or beyond j_factor the
+    point is invalid before any refinement is asked for, and the curve stops at `resolution` unrefined."""
+    from .fem.adapt import AdaptSettings
+    from .fem.continuation import ContinuationSettings
+
+    adapt = fem.get("adapt") or {}
+    j_factor = (fem.get("continuation") or {}).get("j_factor", ContinuationSettings.j_factor)
+    for key in ("j_threshold", "mark_threshold"):
+        value = adapt.get(key, getattr(AdaptSettings, key))
+        if not value < j_factor:
+            raise ValueError(f"config: fem.adapt.{key} = {shown(value)} must lie below fem.continuation.j_factor = {j_factor:g}, "
+                             "inside the validity band: det F beyond it makes the point invalid before a refinement")
 
 
 def _check_sensitivity(cfg, variants_memo=None):

@@ -22,6 +22,7 @@ import xarray as xr
 from . import stats
 from .datasets import MISSING_REASON
 from .fits import fit_pattern, select_beta
+from .ranges import level_text
 
 #: The two fits of every pattern: the key of ``PatternFit.fits`` and its label.
 FITS = {"eq3": "Eq. 3", "fem": "FEM surface"}
@@ -158,19 +159,19 @@ def _fit_variables(key, alpha_tilde, out, level):
     s = seed_summary(alpha_tilde, fit)
     return {
         f"alpha_tilde_fit_{key}": _var(P, fit[0], "1", f"fitted alpha~ ({label})", missing=nan),
-        f"alpha_tilde_fit_{key}_low": _var(P, fit[1], "1", f"{level:g} interval of alpha~, low ({label})", missing=nan),
-        f"alpha_tilde_fit_{key}_high": _var(P, fit[2], "1", f"{level:g} interval of alpha~, high ({label})", missing=nan + _CUT_AT_END.get(key, "")),
+        f"alpha_tilde_fit_{key}_low": _var(P, fit[1], "1", f"{level_text(level)} interval of alpha~, low ({label})", missing=nan),
+        f"alpha_tilde_fit_{key}_high": _var(P, fit[2], "1", f"{level_text(level)} interval of alpha~, high ({label})", missing=nan + _CUT_AT_END.get(key, "")),
         f"G_fit_over_G_true_{key}": _var(P, s["ratio"], "1", f"G_fit / G_true = alpha~_true / alpha~_fit ({label})", missing=nan),
-        f"G_fit_over_G_true_{key}_low": _var(P, s["ratio_low"], "1", f"{level:g} interval of G_fit / G_true, low ({label})", missing=nan),
-        f"G_fit_over_G_true_{key}_high": _var(P, s["ratio_high"], "1", f"{level:g} interval of G_fit / G_true, high ({label})", missing=nan),
-        f"covered_{key}": _var(P, s["covered"], "1", f"whether the {level:g} interval covers the true alpha~ ({label})",
+        f"G_fit_over_G_true_{key}_low": _var(P, s["ratio_low"], "1", f"{level_text(level)} interval of G_fit / G_true, low ({label})", missing=nan),
+        f"G_fit_over_G_true_{key}_high": _var(P, s["ratio_high"], "1", f"{level_text(level)} interval of G_fit / G_true, high ({label})", missing=nan),
+        f"covered_{key}": _var(P, s["covered"], "1", f"whether the {level_text(level)} interval covers the true alpha~ ({label})",
                                flag_values=np.array([NO_ESTIMATE, 0, 1], np.int8), flag_meanings="no_estimate not_covered covered",
                                comment=f"no_estimate: {_NO_ESTIMATE_REASON[key]}"),
         f"G_fit_over_G_true_{key}_mean": _var(S, s["mean"], "1", f"mean over seeds of G_fit / G_true ({label})",
                                               comment=f"over the seeds with an estimate (n_fitted_{key})", missing="NaN where no seed has an estimate"),
         f"G_fit_over_G_true_{key}_sd": _var(S, s["sd"], "1", f"standard deviation over seeds of G_fit / G_true ({label})",
                                             missing=f"NaN where fewer than two seeds have an estimate (n_fitted_{key})"),
-        f"coverage_{key}": _var(S, s["coverage"], "1", f"fraction of the {level:g} intervals covering the truth ({label})",
+        f"coverage_{key}": _var(S, s["coverage"], "1", f"fraction of the {level_text(level)} intervals covering the truth ({label})",
                                 comment=f"over the seeds with an estimate (n_fitted_{key})", missing="NaN where no seed has an estimate"),
         f"n_fitted_{key}": _var(S, s["count"].astype(np.int32), "1", f"seeds with an estimate ({label})"),
     }

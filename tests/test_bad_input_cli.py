@@ -436,3 +436,15 @@ def test_plain_spellings_of_a_number_option_are_read(text, value):
     from rtgel.cli.options import speed
 
     assert speed(text) == value  # exact: parsing a decimal string is correctly rounded, on any processor
+
+
+def test_a_drop_fit_says_when_its_errors_cannot_be_right(capsys):
+    """Goodness of fit (a property of chi2 on its dof): the synthetic drops at their own 3% errors give
+    chi2 = 126 on 131 dof, no warning; the same drops at --rel-err 1e-6 give chi2 = 1.1e11, where the interval
+    (223.3 [223.3, 223.3] Pa) takes impossible errors as given: before, nothing said so."""
+    assert exit_code(["fit-drops", DROPS, "--rho", "1030", "--fem", FEM, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["goodness_warning"] is None
+    assert exit_code(["fit-drops", DROPS, "--rho", "1030", "--fem", FEM, "--rel-err", "1e-6"]) == 0
+    out = capsys.readouterr().out
+    # chi2 as printed (4 digits of a solver's result) is not compared: only that it is flagged, on its dof
+    assert "warning: chi2 = " in out and "e+11 on 131 degrees of freedom (p = 0)" in out and "is too narrow" in out

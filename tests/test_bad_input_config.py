@@ -309,6 +309,42 @@ def test_every_number_must_be_finite_naming_its_key(path):
     assert named(msg, path), msg
 
 
+#: The numbers of the config a huge value cannot harm, and why (every other one has a range that means something).
+HARMLESS_HUGE = {
+    "synthetic.seed": "a generator's seed: any integer",
+    "eq3_bias.seed": "a generator's seed: any integer",
+    "fit.fem_alpha_range[1]": "the upper end of the alphas the FEM beta fit takes: beyond fem.alpha_max it takes them all",
+    "fem.mesh.maxh_rel": "an element size capped by fem.mesh.maxh_max (and the other way round): a coarse mesh, flagged by validity",
+    "fem.mesh.maxh_max": "an element size capped by fem.mesh.maxh_rel: a coarse mesh, flagged by validity",
+    "fem.mesh.root_zone_r": "a zone wider than the cell is the whole cell",
+    "fem.mesh.root_zone_z": "a zone higher than the drop is the whole drop",
+    "fem.mesh.root_zone_hmin": "an element size capped by the drop's own",
+    "fem.adapt.max_refinements": "bounded by fem.adapt.max_dofs, which the job sizes check",
+    "fem3d.mesh.h_drop_rel": "an element size capped by fem3d.mesh.h_max (and the other way round)",
+    "fem3d.mesh.h_max": "an element size capped by fem3d.mesh.h_drop_rel",
+    "fem3d.mesh.h_film": "the film's element size capped by its thickness",
+    "archive.compare.atol": "a tolerance in the units of each variable: no bound fits them all (rtol has one, below 1)",
+}
+
+
+@pytest.mark.parametrize("path", [p for p, _ in NUMERIC_KEYS if key_path(p) not in HARMLESS_HUGE],
+                         ids=[key_path(p) for p, _ in NUMERIC_KEYS if key_path(p) not in HARMLESS_HUGE])
+def test_every_number_has_a_range_naming_its_key(path):
+    """Principle: a finite but absurd number (1e300, or an integer of 301 digits) is refused at start-up by its
+    key, not passed to a job that overflows, runs forever or fails in a library (before: Gent's J_m, the
+    refinement thresholds, Fig. 4F's axes, the scale bars, threads and more passed at 1e300)."""
+    value = dict(NUMERIC_KEYS)[path]
+    msg = refusal(edited(path, 10**300 if isinstance(value, int) else 1e300))
+    # named by its key, by the pair it is one end of (a range must increase), or refused by a job's size with
+    # the estimate (a film 1e300 l_c thick asks for a mesh of 1e302 triangles)
+    assert named(msg, path) or named(msg, path[:-1]) or "more than the limit" in msg, msg
+
+
+def test_the_harmless_huge_numbers_are_keys_of_the_config():
+    """The exceptions above name keys that exist, so that none hides a typo."""
+    assert set(HARMLESS_HUGE) <= {key_path(p) for p, _ in NUMERIC_KEYS}
+
+
 @pytest.mark.parametrize("path", [p for p, _ in INTEGER_KEYS], ids=[key_path(p) for p, _ in INTEGER_KEYS])
 def test_every_integer_must_be_an_int_naming_its_key(path):
     """Principle: integers are integers (a count written 5.0 is refused, not truncated or failed on in a job)."""

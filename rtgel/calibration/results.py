@@ -13,6 +13,7 @@ import numpy as np
 import xarray as xr
 
 from .. import params
+from ..ranges import level_percent
 from .drops import Drops
 from .fit import DropFit
 
@@ -31,12 +32,32 @@ def is_synthetic(path) -> bool:
         return f.readline().lstrip("# ").upper().startswith("SYNTHETIC")
 
 
+#: A drop fit whose chi2 is this improbable on its degrees of freedom (errors as given) is flagged: the drops
+#: scatter more than their errors allow, and the interval, which takes those errors as given, is too narrow.
+GOODNESS_P = 1e-3
+
+
+def goodness_warning(fit: DropFit) -> str | None:
+    """None where chi2 is plausible on its dof (p >= GOODNESS_P), else the warning in words."""
+    from scipy import stats as sps
+
+    if fit.dof < 1 or not np.isfinite(fit.chi2):
+        return None
+    p = float(sps.chi2.sf(fit.chi2, fit.dof))
+    if p >= GOODNESS_P:
+        return None
+    return (f"chi2 = {fit.chi2:.4g} on {fit.dof} degrees of freedom (p = {p:.2g}): the drops scatter more than their errors "
+            "(rel_err or the *_err columns) allow, or the model misses them; the interval takes those errors as given "
+            "and is too narrow")
+
+
 def fit_record(drops: Drops, fit: DropFit, lc_m, rho_kg_per_m3) -> dict:
     """The fit as plain values (the `fit-drops --json` object)."""
     return {"file": drops.path, "model": fit.model, "G_Pa": fit.G_Pa, "G_low_Pa": fit.G_low_Pa, "G_high_Pa": fit.G_high_Pa,
             "level": fit.level, "n_used": fit.n_used, "n_drops_used": fit.n_drops_used,
             "n_rows": int(drops.h0.size), "chi2": fit.chi2, "dof": fit.dof, "lc_mm": lc_m * 1e3, "rho_kg_per_m3": rho_kg_per_m3,
-            "excluded": fit.excluded, "outliers": fit.outliers, "shortened_rows": fit.shortened_rows, "residuals": fit.residuals}
+            "excluded": fit.excluded, "outliers": fit.outliers, "shortened_rows": fit.shortened_rows, "residuals": fit.residuals,
+            "goodness_warning": goodness_warning(fit)}
 
 
 def _per_row(drops: Drops, fit: DropFit, lc_m, rho, g_eff):
@@ -81,7 +102,8 @@ def drop_fit_dataset(name, drops: Drops, fit: DropFit, lc_m, rho_kg_per_m3, g_ef
              "n_drops_used": fit.n_drops_used, "chi2": fit.chi2, "dof": fit.dof, "lc_m": lc_m, "rho_kg_per_m3": rho_kg_per_m3,
              "excluded": "; ".join(f"row {e['row']} ({e['drop']}): {e['reason']}" for e in fit.excluded) or "none",
              "outliers": ", ".join(f"row {o['row']} ({o['drop']})" for o in fit.outliers) or "none",
-             "shortened_rows": str(fit.shortened_rows), "source_file": Path(drops.path).name,
+             "shortened_rows": str(fit.shortened_rows), "goodness_of_fit": goodness_warning(fit) or f"chi2 plausible on its dof (p >= {GOODNESS_P:g})",
+             "source_file": Path(drops.path).name,
              "synthetic": str(is_synthetic(drops.path)).lower()}
     coords = {"row": ("row", np.arange(1, drops.h0.size + 1), {"units": "1", "long_name": "data row of the file (from 1)"})}
     return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -89,12 +111,12 @@ def drop_fit_dataset(name, drops: Drops, fit: DropFit, lc_m, rho_kg_per_m3, g_ef
 
 def summary_rows(name, fit: DropFit) -> list[dict]:
     """The fit's rows of results/fits/summary.csv (dataset, fit, quantity, value, low, high, unit, note)."""
-    note = f"individual drops, {fit.model} surface; profile likelihood {100 * fit.level:g}%, errors in h0 and h"
+    note = f"individual drops, {fit.model} surface; profile likelihood {level_percent(fit.level)}, errors in h0 and h"
     return [
         {"dataset": name, "fit": f"drops_{fit.model}", "quantity": "G_Pa", "value": fit.G_Pa, "low": fit.G_low_Pa,
          "high": fit.G_high_Pa, "unit": "Pa", "note": note},
         {"dataset": name, "fit": f"drops_{fit.model}", "quantity": "n_used", "value": fit.n_used, "low": None, "high": None,
          "unit": "1", "note": f"rows used ({fit.n_drops_used} drops, {len(fit.excluded)} rows left out)"},
         {"dataset": name, "fit": f"drops_{fit.model}", "quantity": "chi2_per_dof", "value": fit.chi2 / max(fit.dof, 1),
-         "low": None, "high": None, "unit": "1", "note": f"chi2 = {fit.chi2:.4g} on {fit.dof} degrees of freedom"},
+         "low": None, "high": None, "unit": "1", "note": goodness_warning(fit) or f"chi2 = {fit.chi2:.4g} on {fit.dof} degrees of freedom"},
     ]

@@ -156,6 +156,8 @@ def _fit_table(r) -> str:
                      + ("" if o["h0_residual"] is None else f", h0 residual {o['h0_residual']:.3g}"))
     if r["shortened_rows"]:
         lines.append(f"rows with h < h0 (a speed-up stretches drops: check them): {r['shortened_rows']}")
+    if r["goodness_warning"]:
+        lines.append(f"warning: {r['goodness_warning']}")
     return "\n".join(lines)
 
 

@@ -34,7 +34,7 @@ $defs:
     properties:
       law: {enum: [neo_hookean, mooney_rivlin, gent]}
       c2_ratio: {type: number, minimum: 0, exclusiveMaximum: 1, description: "Mooney-Rivlin C2/(C1 + C2), in [0, 1)"}
-      J_m: {type: number, exclusiveMinimum: 0, description: "Gent limit of I1 - 3, > 0 and finite"}
+      J_m: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6, description: "Gent limit of I1 - 3, in (0, 1e6]: beyond, ln(1 - (I1 - 3)/J_m) loses its digits and the law is neo-Hookean to 1e-6"}
 
 properties:
   melts:
@@ -303,7 +303,7 @@ properties:
         properties:
           strength: {type: number, minimum: 0, maximum: 1000}
           width: {type: number, exclusiveMinimum: 0, maximum: 4.4}
-      threads: {type: integer, minimum: 1}
+      threads: {type: integer, minimum: 1, maximum: 1024, description: "threads of one job (Snakemake scales them down to --cores)"}
 
   sensitivity:
     type: object
@@ -353,7 +353,7 @@ properties:
           h_foot_rel: {$ref: "#/$defs/refinement"}
           h_film: {$ref: "#/$defs/positive"}
           order: {type: integer, minimum: 2, maximum: 4}
-      threads: {type: integer, minimum: 1}
+      threads: {type: integer, minimum: 1, maximum: 1024, description: "threads of one job (Snakemake scales them down to --cores)"}
 
   figures:
     type: object
@@ -410,9 +410,9 @@ properties:
         type: object
         additionalProperties: false
         properties:
-          alpha_tilde_max: {$ref: "#/$defs/positive"}
+          alpha_tilde_max: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "alpha~ axis of Fig. 4F, at most the 1e3 of a design (rtgel.ranges.ALPHA_TILDE)"}
           n_curves: {type: integer, minimum: 2}
-          h_over_lc_max: {$ref: "#/$defs/positive"}
+          h_over_lc_max: {type: number, exclusiveMinimum: 0, maximum: 1.0e+4, description: "height axis of Fig. 4F (l_c)"}
           n_curve_points: {type: integer, minimum: 10}
       fem_vs_model:
         type: object
@@ -429,15 +429,15 @@ properties:
         type: object
         additionalProperties: false
         properties:
-          scale_bar_mm: {$ref: "#/$defs/positive"}
+          scale_bar_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "scale bar (mm), at most a metre"}
           fill_color: {type: string}
       stretching:
         type: object
         additionalProperties: false
         properties:
           shown_h0_over_lc: {type: [number, "null"]}
-          drops_per_row: {type: integer, minimum: 1}
-          scale_bar_mm: {$ref: "#/$defs/positive"}
+          drops_per_row: {type: integer, minimum: 1, maximum: 1000}
+          scale_bar_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "scale bar (mm), at most a metre"}
           energy_colormap: {type: string}
       lambda_alpha:
         type: object
