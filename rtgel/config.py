@@ -664,6 +664,22 @@ def _check_data_file(key, path):
             raise ValueError(f"config: {key}: {exc}") from None
 
 
+def _check_measured_points(key, figure, path):
+    """A figure's file of measured points holds the columns the figure draws (rtgel.measured_points), read
+    from its header as the measurement files are read (rtgel.measurements.table), named by key."""
+    from .measured_points import missing_message
+    from .measurements import MeasurementError, table
+
+    if path is None:
+        return
+    try:
+        header, _ = table(path)
+    except MeasurementError as exc:
+        raise ValueError(f"config: {key}: {exc}") from None
+    if problem := missing_message(figure, path, header):
+        raise ValueError(f"config: {key}: {problem}")
+
+
 def _check_figures(cfg):
     """The experiments, hair sets and drops the figures name exist; the speed steps are speed-ups within
     rtgel.ranges.SPEED, the stretching figure's G within rtgel.ranges.MODULUS."""
@@ -693,6 +709,7 @@ def _check_figures(cfg):
                          "each step is a speed-up")
     for name in ("lambda_alpha", "stretching"):
         _check_data_file(f"figures.{name}.measured", figs[name]["measured"])
+        _check_measured_points(f"figures.{name}.measured", name, figs[name]["measured"])
     shown = cfg["plotting"].get("stretching", {}).get("shown_h0_over_lc")
     if shown is not None and not any(abs(shown - h) <= 1e-9 * h for h in st["h0_over_lc"]):
         raise ValueError(f"config: plotting.stretching.shown_h0_over_lc = {shown} is not one of "

@@ -601,3 +601,34 @@ def test_a_fit_setting_that_is_null_or_a_number_says_its_range(key, value, inter
     """Principle 1: the schema's 'null or a number in a range' refusals state the range, not only the key."""
     msg = refusal(edited(("fit", key), value))
     assert f"fit.{key}" in msg and interval in msg, msg
+
+
+@pytest.mark.parametrize("figure, header, missing", [
+    ("stretching", "drop,h0_mm", "['omega_rpm', 'h_mm']"),
+    ("stretching", "omega_rpm,h_mm", "['drop']"),
+    ("lambda_alpha", "h0_over_lc,alpha", "['lambda']"),
+    ("lambda_alpha", "h_mm", "['h0_over_lc', 'alpha', 'lambda']"),
+])
+def test_a_figures_measured_file_without_its_columns_is_refused_at_start_up(tmp_path, figure, header, missing):
+    """Before, figures.stretching.measured: config.yaml passed the start-up and the figure job failed on its
+    missing columns; now the header is read at start-up (rtgel.measured_points, as the figure reads it)."""
+    path = tmp_path / "measured.csv"
+    path.write_text(header + "\n" + ",".join("1" for _ in header.split(",")) + "\n")
+    msg = refusal(edited(("figures", figure, "measured"), str(path)))
+    assert f"figures.{figure}.measured: {path}: missing columns {missing}" in msg, msg
+
+
+@pytest.mark.parametrize("figure, header", [
+    ("stretching", "drop,omega_rpm,h_mm"),
+    ("stretching", "drop,omega2_rpm,h_over_lc,h0_over_lc"),
+    ("lambda_alpha", "h0_over_lc,alpha,lambda,alpha_err,lambda_err"),
+])
+def test_a_figures_measured_file_with_its_columns_passes_and_is_read_by_the_figure(tmp_path, figure, header):
+    """What the start-up accepts the figure's reader reads (one definition of the columns, both ways)."""
+    import importlib
+
+    path = tmp_path / "measured.csv"
+    path.write_text(header + "\n" + ",".join("1" for _ in header.split(",")) + "\n")
+    start_up(edited(("figures", figure, "measured"), str(path)))
+    table = importlib.import_module(f"rtgel.plotting.{figure}").read_measured(path)
+    assert len(table) == 1 and ("omega_rpm" in table or figure == "lambda_alpha")

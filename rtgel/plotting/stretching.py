@@ -19,26 +19,20 @@ import xarray as xr
 from matplotlib import colors
 from matplotlib.tri import Triangulation
 
+from .. import measured_points
 from . import style
 from .common import FigureData
 
-MEASURED_COLUMNS = ("drop", "omega_rpm", "h_mm")
-#: Speed columns a multi-step drop file (rtgel.calibration.drops) may use instead of omega_rpm.
-SPEED_ALIASES = ("omega2_rpm",)
-
-
 def read_measured(path) -> pd.DataFrame:
     """Measured steady heights, one row per drop and speed step: drop (a label), omega_rpm (or omega2_rpm),
-    h_mm (or h_over_lc, converted in figure_data), optional h0_mm or h0_over_lc; '#' starts a comment."""
+    h_mm (or h_over_lc, converted in figure_data), optional h0_mm or h0_over_lc; '#' starts a comment
+    (the columns: rtgel.measured_points, which the start-up checks too)."""
     table = pd.read_csv(path, comment="#")
-    for alias in SPEED_ALIASES:
-        if alias in table and "omega_rpm" not in table:
-            table = table.rename(columns={alias: "omega_rpm"})
-    needed = ("drop", "omega_rpm", "h_over_lc") if "h_mm" not in table and "h_over_lc" in table else MEASURED_COLUMNS
-    missing = [c for c in needed if c not in table.columns]
-    if missing:
-        raise ValueError(f"{path}: missing columns {missing} (needs {list(needed)}, or omega2_rpm and h_over_lc)")
-    return table
+    problem = measured_points.missing_message("stretching", path, list(table.columns))
+    if problem:
+        raise ValueError(problem)
+    alias = measured_points.speed_column(table.columns)
+    return table.rename(columns={alias: "omega_rpm"}) if alias else table
 
 
 def _measured_mm(measured, lc_mm):
