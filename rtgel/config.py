@@ -360,9 +360,10 @@ def _check_process_values(cfg):
 def _acceleration(key, rpm, R, radius_key):
     """The acceleration omega^2 R of a speed (rpm) on a cylinder within rtgel.ranges.ACCELERATION (ValueError
     naming both keys): a speed of 1e-300 rpm is positive, but its l_c is no number."""
+    from .params import centrifugal_acceleration  # the one formula (R and the speed are in range by now)
     from .ranges import ACCELERATION
 
-    g = (2 * math.pi * rpm / 60) ** 2 * R
+    g = float(centrifugal_acceleration(R, rpm))
     problem = ACCELERATION.problem(g, shown=f"{g:.3g}")
     if problem is not None:
         raise ValueError(f"config: {key} = {rpm} on {radius_key} = {R} m: its acceleration omega^2 R (m/s^2) {problem}")

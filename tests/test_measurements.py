@@ -188,7 +188,7 @@ def test_unit_aliases_and_the_default_column_are_checked_the_same_way(tmp_path):
     """The aliases (µm for um, l_c for lc) agree with their column; a unit declared without a column is checked
     against the column found (h_over_lc), and a column without a unit in its name takes the declared one."""
     assert read_heights(_write(tmp_path, "h_um\n400\n"), unit="µm", lc_m=4e-4)[0] == pytest.approx(1.0)
-    assert read_heights(_write(tmp_path, "h_over_lc\n0.5\n"), unit="l_c")[0] == 0.5
+    assert read_heights(_write(tmp_path, "h_over_lc\n0.5\n"), unit="l_c")[0] == 0.5  # exact: the decimal text 0.5 parsed, in l_c already (no factor)
     with pytest.raises(MeasurementError, match="column 'h_over_lc' states its unit, lc,"):
         read_heights(_write(tmp_path, "h_over_lc\n0.5\n"), unit="mm", lc_m=4e-4)
     assert read_heights(_write(tmp_path, "height\n0.4\n"), column="height", unit="mm", lc_m=4e-4)[0] == pytest.approx(1.0)

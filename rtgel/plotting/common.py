@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .. import measured_points
 from ..datasets import atomic_path
 
 
@@ -39,13 +40,14 @@ def write_table(table: pd.DataFrame, path) -> None:
         table_to_csv(table, tmp)
 
 
-def read_measured(path, columns) -> pd.DataFrame:
-    """A CSV of measured points that must hold `columns`; '#' starts a comment."""
+def read_measured(figure, path) -> pd.DataFrame:
+    """A CSV of measured points of `figure` ("lambda_alpha", "stretching") holding the columns it draws
+    (rtgel.measured_points, which the start-up checks too), a speed alias read as omega_rpm; '#' starts a comment."""
     table = pd.read_csv(path, comment="#")
-    missing = [c for c in columns if c not in table.columns]
-    if missing:
-        raise ValueError(f"{path}: missing columns {missing} (needs {list(columns)})")
-    return table
+    if problem := measured_points.missing_message(figure, path, list(table.columns)):
+        raise ValueError(problem)
+    alias = measured_points.speed_column(table.columns) if figure == "stretching" else None
+    return table.rename(columns={alias: "omega_rpm"}) if alias else table
 
 
 def histogram(values, n_bins: int):

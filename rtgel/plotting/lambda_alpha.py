@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .. import measured_points, model
+from .. import model
 from . import common, style
 from .common import FigureData
 from .shape_family import draw_family, profiles
@@ -33,7 +33,7 @@ def reference_beta(fem: xr.Dataset, h0_ref: float = 1.0) -> tuple[float, float]:
 def read_measured(path) -> pd.DataFrame:
     """Measured drops: CSV with columns h0_over_lc, alpha, lambda (optional alpha_err, lambda_err,
     experiment); '#' starts a comment."""
-    return common.read_measured(path, measured_points.LAMBDA_ALPHA_COLUMNS)
+    return common.read_measured("lambda_alpha", path)
 
 
 def drop_fit_points(fit: xr.Dataset) -> tuple[str, pd.DataFrame]:

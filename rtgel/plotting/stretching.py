@@ -19,20 +19,14 @@ import xarray as xr
 from matplotlib import colors
 from matplotlib.tri import Triangulation
 
-from .. import measured_points
-from . import style
+from . import common, style
 from .common import FigureData
 
 def read_measured(path) -> pd.DataFrame:
     """Measured steady heights, one row per drop and speed step: drop (a label), omega_rpm (or omega2_rpm),
     h_mm (or h_over_lc, converted in figure_data), optional h0_mm or h0_over_lc; '#' starts a comment
     (the columns: rtgel.measured_points, which the start-up checks too)."""
-    table = pd.read_csv(path, comment="#")
-    problem = measured_points.missing_message("stretching", path, list(table.columns))
-    if problem:
-        raise ValueError(problem)
-    alias = measured_points.speed_column(table.columns)
-    return table.rename(columns={alias: "omega_rpm"}) if alias else table
+    return common.read_measured("stretching", path)
 
 
 def _measured_mm(measured, lc_mm):
